@@ -1,0 +1,4 @@
+#pragma once
+// Umbrella header of grl's libsumo adapter (link grl::sumo).
+
+#include <grl/grl.hpp>

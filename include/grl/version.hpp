@@ -1,0 +1,10 @@
+#pragma once
+// The library's version; kept in step with project(VERSION) in CMakeLists.txt
+// (tests/package checks the installed package against it).
+
+namespace grl {
+inline constexpr int version_major = 0;
+inline constexpr int version_minor = 1;
+inline constexpr int version_patch = 0;
+inline constexpr const char* version_string = "0.1.0";
+}  // namespace grl

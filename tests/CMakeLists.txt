@@ -1,0 +1,55 @@
+find_package(doctest REQUIRED)
+include(doctest)
+
+add_library(grl_doctest_main STATIC doctest_main.cpp)
+target_link_libraries(grl_doctest_main PUBLIC doctest::doctest)
+grl_target_options(grl_doctest_main)
+
+# grl_add_doctest(<name> SOURCES <file>... [LIBS <target>...] [LABELS <label>...])
+# One executable; every doctest TEST_CASE becomes its own ctest entry.
+function(grl_add_doctest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE grl::grl grl_doctest_main ${ARG_LIBS})
+  grl_target_options(${name})
+  set(_props)
+  if(ARG_LABELS)
+    set(_props PROPERTIES LABELS "${ARG_LABELS}")
+  endif()
+  doctest_discover_tests(${name} TEST_PREFIX "${name}:" ${_props}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+
+# grl_add_compile_fail(<name> <source> [LIBS <target>...])
+# The source must compile as it is and must fail to compile with -DGRL_SHOULD_FAIL
+# (the Eigen failtest pattern): the first run proves the file is otherwise valid, so the
+# expected failure is the one the test is about.
+function(grl_add_compile_fail name source)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  foreach(variant ok fail)
+    set(tgt compile_fail_${name}_${variant})
+    add_executable(${tgt} EXCLUDE_FROM_ALL ${source})
+    target_link_libraries(${tgt} PRIVATE grl::grl ${ARG_LIBS})
+    if(variant STREQUAL "fail")
+      target_compile_definitions(${tgt} PRIVATE GRL_SHOULD_FAIL)
+    endif()
+    add_test(NAME compile_fail:${name}:${variant}
+      COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target ${tgt})
+    # One build of the tree at a time: parallel ctest jobs must not run ninja together.
+    set_tests_properties(compile_fail:${name}:${variant} PROPERTIES
+      LABELS compile_fail RESOURCE_LOCK grl_build_tree)
+  endforeach()
+  set_tests_properties(compile_fail:${name}:fail PROPERTIES WILL_FAIL TRUE)
+endfunction()
+
+add_subdirectory(package)
+
+# Suites (each file one concern). Added by the issues that bring the code.
+file(GLOB _grl_test_lists CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+foreach(_list IN LISTS _grl_test_lists)
+  get_filename_component(_dir ${_list} DIRECTORY)
+  get_filename_component(_name ${_dir} NAME)
+  if(NOT _name STREQUAL "package")
+    add_subdirectory(${_name})
+  endif()
+endforeach()
