@@ -1,0 +1,70 @@
+#pragma once
+// Run-time values of the ramp scenario (DESIGN.md protocol table). Free of libsumo so that
+// configuration code and its tests build without SUMO; the adapter is <grl/sumo/ramp_env.hpp>.
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace grl::sumo {
+
+enum class ControlMode : std::uint8_t {
+  rl,          ///< training: AV lane changes come from the agent (lane-change mode 512)
+  rl_safe,     ///< testing: agent actions, lane changes restricted for safety
+  rule_based   ///< baseline: AVs keep SUMO's LC2013 with their ramp in the route from the start
+};
+
+struct RewardWeights {
+  double intention = 3.0;       ///< w_I
+  double average_speed = 0.8;   ///< w_AS
+  double lane_change = 0.05;    ///< w_LC
+  double collision = 0.8;       ///< w_C
+};
+
+struct RampScenarioConfig {
+  // Geometry (m).
+  double highway_length = 500.0;
+  std::array<double, 2> ramp_positions{200.0, 400.0};
+  double ramp_length = 100.0;
+  double highway_speed_limit = 20.0;  ///< m/s, the reference network's
+  double ramp_speed_limit = 7.0;
+
+  // Vehicles: counts are compile-time in the adapter; these are the speeds and inflows.
+  double hv_max_speed = 60.0 / 3.6;  ///< paper: 60 km/h
+  double av_max_speed = 75.0 / 3.6;  ///< paper: 75 km/h
+  double hv_inflow = 0.3;            ///< veh/s
+  double av_inflow = 0.15;           ///< veh/s per AV group (one group per ramp)
+
+  // Graph.
+  double sensing_range = 20.0;  ///< AV–HV edge when the HV is within this distance (m)
+  bool hv_hv_edges = false;     ///< the reference code's extra HV–HV edges within range
+
+  // Reward.
+  RewardWeights weights{};
+  int lane_change_window = 50;  ///< steps: a second change within it is penalised
+
+  // Episode.
+  int warmup_steps = 100;
+  int horizon = 2500;
+  double step_length = 0.1;  ///< s
+
+  ControlMode mode = ControlMode::rl;
+  std::uint64_t seed = 1;
+  std::string work_dir = "grl-sumo";  ///< generated scenario files and the netconvert cache
+};
+
+/// DESIGN.md's `paper` preset (the default).
+inline RampScenarioConfig paper_preset() { return RampScenarioConfig{}; }
+
+/// DESIGN.md's `reference_code` preset: the TorchGRL/FLOW values.
+inline RampScenarioConfig reference_code_preset() {
+  RampScenarioConfig c;
+  c.hv_max_speed = 10.0;
+  c.av_max_speed = 14.0;
+  c.hv_inflow = 0.2;
+  c.av_inflow = 0.1;
+  c.hv_hv_edges = true;
+  return c;
+}
+
+}  // namespace grl::sumo
