@@ -1,0 +1,119 @@
+// grl-train: the paper's experiment end to end (train, then greedy test episodes) for one
+// algorithm and one seed, writing config.json, meta.json, train/test CSV + JSONL,
+// checkpoints and a final `done` marker into --out.
+//
+// Exit status: 0 success, 1 a failure while running (simulator, I/O, non-finite values),
+// 2 a bad command line or configuration (nothing written then), 3 an unusable checkpoint.
+
+#include "config.hpp"
+#include "run.hpp"
+
+#include <grl/io/binary.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace grl::train;
+
+json read_config_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError("", "cannot open config file '" + path + "'");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_config_text(ss.str(), "config file '" + path + "'");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"grl-train: train and test a graph RL agent (or the rule-based baseline) on the "
+               "SUMO ramp scenario, as in the paper"};
+  std::string algo, preset, config_file, out_dir = "grl-train-out", resume;
+  std::uint64_t seed = 0;
+  std::int64_t episodes = 0, test_episodes = 0, checkpoint_every = 10;
+  bool print_config = false, quiet = false, force = false;
+  std::vector<std::string> algos(algo_names.begin(), algo_names.end());
+  std::vector<std::string> presets(preset_names.begin(), preset_names.end());
+  auto* o_algo = app.add_option("--algo", algo, "Agent (default d3qn) or the rule-based baseline")
+                     ->check(CLI::IsMember(algos));
+  auto* o_preset = app.add_option("--preset", preset, "Value set (default paper)")
+                       ->check(CLI::IsMember(presets));
+  app.add_option("--config", config_file, "JSON file overriding the preset (keys: see --print-config)");
+  auto* o_seed = app.add_option("--seed", seed, "Seed of the whole run (agent and simulator)");
+  auto* o_episodes = app.add_option("--episodes", episodes, "Training episodes");
+  auto* o_test = app.add_option("--test-episodes", test_episodes, "Greedy test episodes after training");
+  app.add_option("--out", out_dir, "Output directory")->capture_default_str();
+  app.add_option("--resume", resume,
+                 "Continue the run saved in this checkpoint (its directory's config.json is used)");
+  app.add_option("--checkpoint-every", checkpoint_every,
+                 "Write a checkpoint every N training episodes (and always at the end); 0: only at the end")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--print-config", print_config, "Print the effective configuration as JSON and exit");
+  app.add_flag("--quiet", quiet, "No progress output");
+  app.add_flag("--force", force, "Start afresh in an --out that already holds a run");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+
+  RunOptions opts;
+  opts.out = out_dir;
+  opts.checkpoint_every = checkpoint_every;
+  opts.quiet = quiet;
+  opts.force = force;
+  opts.argv.assign(argv, argv + argc);
+  TrainConfig cfg;
+  try {
+    ConfigOverrides flags;
+    if (*o_algo) flags.algo = parse_algo(algo);
+    if (*o_preset) flags.preset = preset;
+    if (*o_seed) flags.seed = seed;
+    if (*o_episodes) flags.episodes = episodes;
+    if (*o_test) flags.test_episodes = test_episodes;
+    if (!resume.empty()) {
+      // The run's own configuration, so a resumed run cannot silently become another one.
+      opts.resume = resume;
+      if (out_dir == "grl-train-out" && !app.get_option("--out")->count())
+        opts.out = std::filesystem::path(resume).parent_path();
+      if (!config_file.empty() || flags.algo || flags.preset || flags.seed)
+        throw ConfigError("resume", "--resume continues a run with its own config.json; "
+                                    "--config, --algo, --preset and --seed are not allowed with it");
+      config_file = (opts.out / "config.json").string();
+    }
+    std::optional<json> file;
+    if (!config_file.empty()) file = read_config_file(config_file);
+    cfg = make_config(file ? &*file : nullptr, flags, (opts.out / "sumo").string());
+  } catch (const ConfigError& e) {
+    std::cerr << "grl-train: " << e.what() << "\n";
+    return 2;
+  }
+  if (print_config) {
+    std::cout << to_json(cfg).dump(2) << "\n";
+    return 0;
+  }
+  try {
+    return run(cfg, opts);
+  } catch (const grl::io::CheckpointError& e) {
+    std::cerr << "\ngrl-train: " << e.what() << "\n";
+    return 3;
+  } catch (const UsageError& e) {
+    std::cerr << "\ngrl-train: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "\ngrl-train: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,77 @@
+#pragma once
+// The small files of an output directory besides the metric logs and checkpoints:
+// config.json (the effective configuration), meta.json (provenance) and `done` (written last,
+// so a directory without it is an incomplete run: scripts/sweep relies on that).
+
+#include "config.hpp"
+
+#include <grl/io/binary.hpp>
+#include <grl/version.hpp>
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#ifndef GRL_GIT_COMMIT
+#define GRL_GIT_COMMIT ""
+#endif
+#ifndef GRL_SUMO_VERSION
+#define GRL_SUMO_VERSION ""
+#endif
+
+namespace grl::train {
+
+inline constexpr const char* done_marker = "done";
+
+/// Now as ISO 8601 UTC ("2026-12-14T17:05:00Z").
+inline std::string utc_now() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+inline void write_text_atomic(const std::filesystem::path& path, const std::string& text) {
+  io::write_file_atomic(path, std::as_bytes(std::span(text.data(), text.size())));
+}
+
+inline void write_json_atomic(const std::filesystem::path& path, const ordered_json& j) {
+  write_text_atomic(path, j.dump(2) + "\n");
+}
+
+inline ordered_json read_json_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open '" + path.string() + "'");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    return ordered_json::parse(ss.str());
+  } catch (const std::exception& e) {
+    throw std::runtime_error("'" + path.string() + "' is not valid JSON: " + e.what());
+  }
+}
+
+/// meta.json for a new run. On resume the original is kept and the resume time appended.
+inline ordered_json make_meta(const TrainConfig& c, const std::vector<std::string>& argv) {
+  ordered_json m;
+  m["grl_version"] = version_string;
+  m["git_commit"] = std::string(GRL_GIT_COMMIT).empty() ? ordered_json(nullptr)
+                                                        : ordered_json(GRL_GIT_COMMIT);
+  m["sumo_version"] = std::string(GRL_SUMO_VERSION).empty() ? ordered_json(nullptr)
+                                                            : ordered_json(GRL_SUMO_VERSION);
+  m["algo"] = std::string(to_string(c.algo));
+  m["preset"] = c.preset;
+  m["seed"] = c.seed;
+  m["start_time"] = utc_now();
+  m["command_line"] = argv;
+  m["resumed_at"] = ordered_json::array();
+  return m;
+}
+
+}  // namespace grl::train

@@ -1,0 +1,217 @@
+// grl-train's configuration: presets, precedence, JSON round trip, and every rejected value
+// named by key, value and range (issues 6 and 7).
+
+#include "config.hpp"
+
+#include <doctest/doctest.h>
+
+#include <string>
+
+using namespace grl::train;
+
+namespace {
+
+const ConfigLimits limits{std::uint64_t{1} << 33, 2048};  // 8 GiB: host-independent
+
+TrainConfig from_text(const std::string& text, const ConfigOverrides& flags = {}) {
+  const json j = parse_config_text(text, "test");
+  return make_config(&j, flags, "work", limits);
+}
+
+/// The error for `text`; fails the test when the text is accepted.
+ConfigError error_of(const std::string& text) {
+  try {
+    from_text(text);
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  FAIL("accepted: " << text);
+  return ConfigError("", "");
+}
+
+void check_rejected(const std::string& text, const std::string& key,
+                    const std::string& must_contain) {
+  CAPTURE(text);
+  const ConfigError e = error_of(text);
+  CHECK(e.key() == key);
+  const std::string msg = e.what();
+  CAPTURE(msg);
+  CHECK(msg.find("'" + key + "'") != std::string::npos);
+  CHECK(msg.find(must_contain) != std::string::npos);
+}
+
+}  // namespace
+
+TEST_CASE("no file gives the paper preset with D3QN and the run seed everywhere") {
+  const TrainConfig c = make_config(nullptr, {}, "w", limits);
+  CHECK(c.algo == Algo::d3qn);
+  CHECK(c.preset == "paper");
+  CHECK(c.agent.learning_rate == 1e-4);
+  CHECK(c.agent.gamma == 0.9);
+  CHECK(c.agent.batch_size == 32);
+  CHECK(c.agent.replay_capacity == 1'000'000);
+  CHECK(c.agent.random_steps == 20'000);
+  CHECK(c.episodes == 150);
+  CHECK(c.test_episodes == 10);
+  CHECK(c.scenario.hv_max_speed == doctest::Approx(60.0 / 3.6));
+  CHECK(c.scenario.work_dir == "w");
+  CHECK(c.seed == 1);
+  CHECK(c.agent.seed == 1);
+  CHECK(c.scenario.seed == 1);
+}
+
+TEST_CASE("reference_code preset: the reference's lr, gamma per algorithm, speeds and HV-HV edges") {
+  ConfigOverrides f;
+  f.preset = "reference_code";
+  f.algo = Algo::dqn;
+  const TrainConfig dqn = make_config(nullptr, f, "w", limits);
+  CHECK(dqn.agent.learning_rate == 1e-3);
+  CHECK(dqn.agent.gamma == 0.9);
+  CHECK(dqn.scenario.hv_max_speed == 10.0);
+  CHECK(dqn.scenario.hv_hv_edges);
+  f.algo = Algo::double_dqn;
+  CHECK(make_config(nullptr, f, "w", limits).agent.gamma == 0.99);
+  // The preset may come from the file, and the algorithm chosen there decides γ.
+  CHECK(from_text(R"({"preset": "reference_code", "algo": "d3qn"})").agent.gamma == 0.99);
+}
+
+TEST_CASE("precedence: flags over file over preset") {
+  ConfigOverrides f;
+  f.seed = 7;
+  f.episodes = 3;
+  f.test_episodes = 0;
+  const TrainConfig c = from_text(
+      R"({"seed": 5, "episodes": 9, "test_episodes": 4, "gamma": 0.5, "epsilon": 0.1,
+          "scenario": {"seed": 11, "weights": {"collision": 2}}})",
+      f);
+  CHECK(c.seed == 7);
+  CHECK(c.agent.seed == 7);
+  CHECK(c.scenario.seed == 7);  // --seed moves the simulator too
+  CHECK(c.episodes == 3);
+  CHECK(c.test_episodes == 0);
+  CHECK(c.agent.gamma == 0.5);
+  CHECK(c.agent.epsilon_start == 0.1);
+  CHECK(c.agent.epsilon_end == 0.1);  // `epsilon` alone is a constant ε
+  CHECK(c.scenario.weights.collision == 2.0);
+  CHECK(c.scenario.weights.intention == 3.0);
+  // Without --seed, an explicit scenario.seed stays.
+  CHECK(from_text(R"({"seed": 5, "scenario": {"seed": 11}})").scenario.seed == 11);
+  CHECK(from_text(R"({"seed": 5})").scenario.seed == 5);
+}
+
+TEST_CASE("to_json and make_config round-trip every value exactly") {
+  TrainConfig a = from_text(
+      R"({"algo": "dueling_dqn", "learning_rate": 3.3e-5, "loss": "huber", "exploration": "per_agent",
+          "replay_capacity": 1e5, "epsilon": 0.25, "epsilon_end": 0.05, "epsilon_decay_steps": 1000,
+          "scenario": {"ramp_positions": [150.5, 333.25], "hv_max_speed": 13.7, "hv_hv_edges": true,
+                       "horizon": 77, "work_dir": "/tmp/x", "av_rule_lane_change_mode": 1621,
+                       "netconvert": "/opt/netconvert"}})");
+  const std::string text = to_json(a).dump();
+  const TrainConfig b = from_text(text);
+  CHECK(to_json(b).dump() == text);
+  CHECK(b.algo == Algo::dueling_dqn);
+  CHECK(b.agent.learning_rate == 3.3e-5);
+  CHECK(b.agent.loss == grl::LossKind::huber);
+  CHECK(b.agent.exploration == grl::ExplorationMode::per_agent);
+  CHECK(b.agent.replay_capacity == 100'000);
+  CHECK(b.agent.epsilon_end == 0.05);
+  CHECK(b.scenario.ramp_positions[1] == 333.25);
+  CHECK(b.scenario.hv_max_speed == 13.7);
+  CHECK(b.scenario.horizon == 77);
+  CHECK(b.scenario.work_dir == "/tmp/x");
+  CHECK(b.scenario.av_rule_lane_change_mode == 1621);
+  CHECK(b.scenario.netconvert == "/opt/netconvert");
+}
+
+TEST_CASE("unknown keys are rejected at every level, naming the allowed keys") {
+  check_rejected(R"({"learning_rat": 1e-3})", "learning_rat", "learning_rate");
+  check_rejected(R"({"scenario": {"highway": 1}})", "scenario.highway", "highway_length");
+  check_rejected(R"({"scenario": {"weights": {"speed": 1}}})", "scenario.weights.speed",
+                 "average_speed");
+  check_rejected(R"({"scenario": {"mode": "rl"}})", "scenario.mode", "unknown key");
+}
+
+TEST_CASE("wrong types are rejected with the value and the expected type") {
+  check_rejected(R"({"learning_rate": "fast"})", "learning_rate", "= \"fast\" (string): expected a number > 0");
+  check_rejected(R"({"batch_size": 3.5})", "batch_size", "expected an integer in [1, 1000000]");
+  check_rejected(R"({"batch_size": true})", "batch_size", "(boolean)");
+  check_rejected(R"({"scenario": {"hv_hv_edges": 1}})", "scenario.hv_hv_edges", "expected true or false");
+  check_rejected(R"({"scenario": {"ramp_positions": 200}})", "scenario.ramp_positions",
+                 "expected an array of two numbers");
+  check_rejected(R"({"scenario": {"ramp_positions": [1, 2, 3]}})", "scenario.ramp_positions",
+                 "expected an array of two numbers");
+  check_rejected(R"({"scenario": 3})", "scenario", "expected a JSON object");
+  check_rejected(R"({"loss": "l1"})", "loss", "expected one of squared, huber");
+  check_rejected(R"({"algo": "ppo"})", "algo", "expected one of dqn, double_dqn, dueling_dqn, d3qn, rule");
+  check_rejected(R"({"scenario": {"work_dir": ""}})", "scenario.work_dir", "expected a directory path");
+}
+
+TEST_CASE("out-of-range values are rejected with the value and the range") {
+  check_rejected(R"({"learning_rate": 0})", "learning_rate", "= 0 (integer): out of range; expected a number > 0");
+  check_rejected(R"({"learning_rate": -1e-3})", "learning_rate", "= -0.001");
+  check_rejected(R"({"adam_epsilon": 0})", "adam_epsilon", "expected a number > 0");
+  check_rejected(R"({"batch_size": 0})", "batch_size", "= 0 (integer): out of range; expected an integer in [1, 1000000]");
+  check_rejected(R"({"epsilon": 1.5})", "epsilon", "expected a number in [0, 1]");
+  check_rejected(R"({"epsilon": -0.1})", "epsilon", "expected a number in [0, 1]");
+  check_rejected(R"({"epsilon_end": 2})", "epsilon_end", "expected a number in [0, 1]");
+  check_rejected(R"({"gamma": 1.01})", "gamma", "= 1.01 (number): out of range; expected a number in [0, 1]");
+  check_rejected(R"({"gamma": -0.5})", "gamma", "expected a number in [0, 1]");
+  check_rejected(R"({"target_update_tau": 0})", "target_update_tau", "expected a number in (0, 1]");
+  check_rejected(R"({"update_interval": 0})", "update_interval", "in [1, ");
+  check_rejected(R"({"target_update_interval": -4})", "target_update_interval", "= -4");
+  check_rejected(R"({"random_steps": -1})", "random_steps", "in [0, ");
+  check_rejected(R"({"episodes": 0})", "episodes", "in [1, ");
+  check_rejected(R"({"test_episodes": -1})", "test_episodes", "in [0, ");
+  check_rejected(R"({"seed": -3})", "seed", "in [0, ");
+  check_rejected(R"({"scenario": {"warmup_steps": -1}})", "scenario.warmup_steps", "in [0, 1000000]");
+  check_rejected(R"({"scenario": {"horizon": 0}})", "scenario.horizon", "in [1, ");
+  check_rejected(R"({"scenario": {"lane_change_window": -2}})", "scenario.lane_change_window", "= -2");
+  check_rejected(R"({"scenario": {"step_length": 0}})", "scenario.step_length", "in (0, 10]");
+  check_rejected(R"({"scenario": {"hv_inflow": 0}})", "scenario.hv_inflow", "expected a number > 0");
+  check_rejected(R"({"scenario": {"sensing_range": -1}})", "scenario.sensing_range", ">= 0");
+  check_rejected(R"({"scenario": {"weights": {"collision": -0.8}}})", "scenario.weights.collision", ">= 0");
+  check_rejected(R"({"scenario": {"highway_length": 0}})", "scenario.highway_length", "> 0");
+  check_rejected(R"({"scenario": {"hv_lane_change_mode": 4096}})", "scenario.hv_lane_change_mode",
+                 "in [0, 4095]");
+  check_rejected(R"({"scenario": {"netconvert": ""}})", "scenario.netconvert", "program name");
+}
+
+TEST_CASE("ramps must lie inside the highway in increasing order") {
+  const std::string range = "expected 0 < first < second < scenario.highway_length (500)";
+  check_rejected(R"({"scenario": {"ramp_positions": [400, 200]}})", "scenario.ramp_positions", "[400, 200]");
+  check_rejected(R"({"scenario": {"ramp_positions": [200, 200]}})", "scenario.ramp_positions", range);
+  check_rejected(R"({"scenario": {"ramp_positions": [200, 600]}})", "scenario.ramp_positions", range);
+  check_rejected(R"({"scenario": {"ramp_positions": [-5, 300]}})", "scenario.ramp_positions", range);
+  // The highway shrinking under the default ramps is the same fault.
+  check_rejected(R"({"scenario": {"highway_length": 300}})", "scenario.ramp_positions",
+                 "scenario.highway_length (300)");
+}
+
+TEST_CASE("replay capacity must fit in memory and hold a batch") {
+  // 8 GiB / 2048 B = 4194304 transitions.
+  CHECK(from_text(R"({"replay_capacity": 4194304})").agent.replay_capacity == 4194304);
+  check_rejected(R"({"replay_capacity": 4194305})", "replay_capacity",
+                 "does not fit in memory (2048 B per transition, 8192 MiB of RAM); expected at most 4194304");
+  check_rejected(R"({"replay_capacity": 16, "replay_start_size": 8})", "batch_size",
+                 "expected at most replay_capacity (16)");
+  check_rejected(R"({"replay_capacity": 100})", "replay_start_size", "at most replay_capacity (100)");
+}
+
+TEST_CASE("a document that is not a JSON object, or not JSON, is rejected") {
+  CHECK(std::string(error_of("[1, 2]").what()).find("expected a JSON object") != std::string::npos);
+  const ConfigError e = error_of("{\"gamma\": 0.9,");
+  CHECK(e.key().empty());
+  CHECK(std::string(e.what()).find("not valid JSON") != std::string::npos);
+}
+
+TEST_CASE("flags out of range are rejected like file values") {
+  ConfigOverrides f;
+  f.episodes = 0;
+  CHECK_THROWS_WITH_AS(make_config(nullptr, f, "w", limits), doctest::Contains("--episodes 0"), ConfigError);
+  f = {};
+  f.test_episodes = -2;
+  CHECK_THROWS_WITH_AS(make_config(nullptr, f, "w", limits), doctest::Contains("--test-episodes -2"), ConfigError);
+  f = {};
+  f.preset = "fast";
+  CHECK_THROWS_WITH_AS(make_config(nullptr, f, "w", limits), doctest::Contains("'fast'"), ConfigError);
+}
