@@ -5,3 +5,4 @@
 
 #include <grl/graph/observation.hpp>
 #include <grl/env/environment.hpp>
+#include <grl/io/metrics_log.hpp>
