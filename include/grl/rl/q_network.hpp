@@ -1,0 +1,259 @@
+#pragma once
+// The graph Q-network of the paper (Liu et al., GRL for mixed traffic; DESIGN.md "The
+// model"): node features -> encoder -> [GraphConv -> FC] ++ encoder (skip) -> policy MLP ->
+// head, Q rows of non-agent slots set to 0. Every width and layer is a template choice.
+
+#include <grl/graph/batch.hpp>
+#include <grl/nn/activation.hpp>
+#include <grl/nn/chain.hpp>
+#include <grl/nn/concepts.hpp>
+#include <grl/nn/dense.hpp>
+#include <grl/nn/graph_conv.hpp>
+#include <grl/nn/random.hpp>
+#include <grl/rl/heads.hpp>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cstdint>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace grl {
+
+/// The reference network of DESIGN.md (and the paper's TorchGRL code). Derive from it and
+/// override a member to change one block, e.g.
+///   struct Wide : ReferenceArchitecture { using policy = Layers<Dense<64>, Dense<64>>; };
+struct ReferenceArchitecture {
+  /// Per-node feature encoder: F -> 32 -> 32, ReLU.
+  using encoder = Layers<Dense<32>, Dense<32>>;
+  /// Graph convolution over the encoder output: 32 -> 32, ReLU, no bias (the paper).
+  using graph_conv = GraphConv<32, ReLU, NoBias>;
+  /// FC after the graph convolution: 32 -> 32, ReLU.
+  using graph_fc = Layers<Dense<32>>;
+  /// Policy MLP over the concatenation [graph block, encoder] (64): -> 32 -> 32, ReLU.
+  using policy = Layers<Dense<32>, Dense<32>>;
+};
+
+template <class T>
+concept QNetworkArchitecture = requires {
+  typename T::encoder;
+  typename T::graph_conv;
+  typename T::graph_fc;
+  typename T::policy;
+} && LayerList<typename T::encoder> && LayerSpec<typename T::graph_conv> &&
+    LayerList<typename T::graph_fc> && LayerList<typename T::policy>;
+
+/// Q-network over GraphBatch<N, F, Scalar>, A actions per node.
+///
+/// Parameters are one flat vector in the order encoder, graph conv, graph FC, policy, head
+/// (each layer: W row-major In x Out, then bias). forward/backward never allocate.
+///
+/// @tparam Head  PlainHead<A>, DuelingHead<A> or any QHead with num_actions == A
+/// @tparam Arch  blocks of the network (ReferenceArchitecture by default)
+/// @tparam Cap   Trainable (gradients, backward) or ForwardOnly (see inference_type)
+template <int N, int F, int A, class Scalar = float, QHead Head = PlainHead<A>,
+          QNetworkArchitecture Arch = ReferenceArchitecture, Capability Cap = Trainable>
+class GraphQNetwork {
+  static_assert(A >= 2, "GraphQNetwork: A (actions per node) must be at least 2");
+  static_assert(Head::num_actions == A,
+                "GraphQNetwork: the head's number of actions differs from A");
+
+  using encoder_chain = Chain<F, Scalar, Cap, typename Arch::encoder>;
+  static constexpr int encoder_width = encoder_chain::output_width;
+  static_assert(Arch::graph_conv::input_width == deduced_width ||
+                    Arch::graph_conv::input_width == encoder_width,
+                "GraphQNetwork: the graph conv's pinned input width differs from the encoder's "
+                "output width");
+  using graph_conv_layer = typename Arch::graph_conv::template bind<encoder_width, Scalar, Cap>;
+  using graph_fc_chain = Chain<graph_conv_layer::output_width, Scalar, Cap, typename Arch::graph_fc>;
+  static constexpr int graph_width = graph_fc_chain::output_width;
+  static constexpr int concat_width = graph_width + encoder_width;
+  using policy_chain = Chain<concat_width, Scalar, Cap, typename Arch::policy>;
+  static constexpr int policy_width = policy_chain::output_width;
+  using head_layer = typename Head::template bind<policy_width, Scalar, Cap>;
+  static_assert(head_layer::output_width == A, "GraphQNetwork: the bound head does not output A values");
+
+  static constexpr std::size_t off_graph_conv = encoder_chain::parameter_count;
+  static constexpr std::size_t off_graph_fc = off_graph_conv + graph_conv_layer::parameter_count;
+  static constexpr std::size_t off_policy = off_graph_fc + graph_fc_chain::parameter_count;
+  static constexpr std::size_t off_head = off_policy + policy_chain::parameter_count;
+
+ public:
+  static constexpr int num_nodes = N, num_features = F, num_actions = A;
+  static constexpr std::size_t parameter_count = off_head + head_layer::parameter_count;
+  using scalar_type = Scalar;
+  using head_type = Head;
+  using architecture = Arch;
+  using capability = Cap;
+  using batch_type = GraphBatch<N, F, Scalar>;
+  /// Q values, row b*N + n for node n of graph b. It always has max_batch*N rows: rows of
+  /// masked slots and rows past the last batch are 0.
+  using q_matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, A, Eigen::RowMajor>;
+  using trainable_type = GraphQNetwork<N, F, A, Scalar, Head, Arch, Trainable>;
+  using inference_type = GraphQNetwork<N, F, A, Scalar, Head, Arch, ForwardOnly>;
+
+  /// Workspaces for up to max_batch graphs; parameters initialised (PyTorch Linear default)
+  /// from seed.
+  explicit GraphQNetwork(int max_batch, std::uint64_t seed)
+      : GraphQNetwork(max_batch, Uninitialised{}) {
+    Rng rng(seed);
+    encoder_chain::init_parameters(params_.data(), rng);
+    graph_conv_layer::init_parameters(params_.data() + off_graph_conv, rng);
+    graph_fc_chain::init_parameters(params_.data() + off_graph_fc, rng);
+    policy_chain::init_parameters(params_.data() + off_policy, rng);
+    head_layer::init_parameters(params_.data() + off_head, rng);
+  }
+
+  /// Forward-only twin of a trainable network: copies its parameters (max_batch defaults to
+  /// the source's).
+  template <class SourceCap>
+    requires(!Cap::trainable && SourceCap::trainable)
+  explicit GraphQNetwork(const GraphQNetwork<N, F, A, Scalar, Head, Arch, SourceCap>& source,
+                         int max_batch = -1)
+      : GraphQNetwork(max_batch < 0 ? source.max_batch() : max_batch, Uninitialised{}) {
+    copy_parameters_from(source.parameters());
+  }
+
+  /// Q of every node of the batch's graphs (batch.size() <= max_batch()).
+  const q_matrix& forward(const batch_type& batch) {
+    const int rows = batch.rows();
+    if (batch.size() > max_batch_)
+      throw std::invalid_argument("GraphQNetwork::forward: batch of " + std::to_string(batch.size()) +
+                                  " graphs, expected at most max_batch = " + std::to_string(max_batch_));
+    rows_ = rows;
+    mask_ = batch.mask_data();
+    const AdjacencyView<Scalar> adj = batch.adjacency();
+    const Scalar* p = params_.data();
+    const Scalar* e = encoder_.forward(p, batch.features_data(), rows, adj);
+    const Scalar* gc = graph_conv_.forward(p + off_graph_conv, e, rows, adj);
+    const Scalar* g = graph_fc_.forward(p + off_graph_fc, gc, rows, adj);
+    for (int i = 0; i < rows; ++i) {
+      Scalar* c = concat_.data() + static_cast<std::ptrdiff_t>(i) * concat_width;
+      const Scalar* gi = g + static_cast<std::ptrdiff_t>(i) * graph_width;
+      const Scalar* ei = e + static_cast<std::ptrdiff_t>(i) * encoder_width;
+      for (int j = 0; j < graph_width; ++j) c[j] = gi[j];
+      for (int j = 0; j < encoder_width; ++j) c[graph_width + j] = ei[j];
+    }
+    const Scalar* h = policy_.forward(p + off_policy, concat_.data(), rows, adj);
+    const Scalar* q = head_.forward(p + off_head, h, rows, adj);
+    Scalar* out = q_.data();
+    for (int i = 0; i < rows; ++i) {
+      const bool keep = mask_[i] != 0;
+      for (int a = 0; a < A; ++a) out[i * A + a] = keep ? q[i * A + a] : Scalar(0);
+    }
+    for (std::ptrdiff_t k = static_cast<std::ptrdiff_t>(rows) * A; k < q_.size(); ++k) out[k] = 0;
+    return q_;
+  }
+
+  /// Q of the last forward.
+  const q_matrix& q_values() const { return q_; }
+  /// Rows of the last forward: batch.size() * N.
+  int rows() const { return rows_; }
+
+  /// dL/dQ for the last forward (dq has at least rows() rows; rows of masked slots are
+  /// ignored, so they get zero gradient). SETS gradients() (does not accumulate).
+  void backward(const q_matrix& dq)
+    requires Cap::trainable
+  {
+    if (dq.rows() < rows_)
+      throw std::invalid_argument("GraphQNetwork::backward: dq has " + std::to_string(dq.rows()) +
+                                  " rows, expected at least batch.size() * N = " + std::to_string(rows_));
+    const int rows = rows_;
+    for (int i = 0; i < rows; ++i) {
+      const bool keep = mask_[i] != 0;
+      for (int a = 0; a < A; ++a) dq_masked_[i * A + a] = keep ? dq(i, a) : Scalar(0);
+    }
+    const Scalar* p = params_.data();
+    Scalar* g = grads_.data();
+    const Scalar* dh = head_.backward(p + off_head, g + off_head, dq_masked_.data(), true);
+    const Scalar* dc = policy_.backward(p + off_policy, g + off_policy, dh, true);
+    for (int i = 0; i < rows; ++i) {
+      const Scalar* c = dc + static_cast<std::ptrdiff_t>(i) * concat_width;
+      Scalar* dg = d_graph_.data() + static_cast<std::ptrdiff_t>(i) * graph_width;
+      for (int j = 0; j < graph_width; ++j) dg[j] = c[j];
+    }
+    const Scalar* dgc = graph_fc_.backward(p + off_graph_fc, g + off_graph_fc, d_graph_.data(), true);
+    const Scalar* de_graph = graph_conv_.backward(p + off_graph_conv, g + off_graph_conv, dgc, true);
+    // The encoder output feeds both the graph block and the skip half of the concatenation.
+    for (int i = 0; i < rows; ++i) {
+      const Scalar* c = dc + static_cast<std::ptrdiff_t>(i) * concat_width + graph_width;
+      const Scalar* dg = de_graph + static_cast<std::ptrdiff_t>(i) * encoder_width;
+      Scalar* de = d_encoder_.data() + static_cast<std::ptrdiff_t>(i) * encoder_width;
+      for (int j = 0; j < encoder_width; ++j) de[j] = dg[j] + c[j];
+    }
+    encoder_.backward(p, g, d_encoder_.data(), false);
+  }
+
+  std::span<Scalar> parameters() { return params_; }
+  std::span<const Scalar> parameters() const { return params_; }
+  std::span<Scalar> gradients()
+    requires Cap::trainable
+  {
+    return grads_;
+  }
+  std::span<const Scalar> gradients() const
+    requires Cap::trainable
+  {
+    return grads_;
+  }
+  /// Copies parameters of an identically shaped network (same length and order).
+  void copy_parameters_from(std::span<const Scalar> source) {
+    if (source.size() != params_.size())
+      throw std::invalid_argument("GraphQNetwork::copy_parameters_from: source has " +
+                                  std::to_string(source.size()) + " parameters, expected " +
+                                  std::to_string(params_.size()));
+    std::copy(source.begin(), source.end(), params_.begin());
+  }
+
+  int max_batch() const { return max_batch_; }
+
+  /// Names the shapes, for checkpoints, e.g.
+  /// "GraphQNetwork<N=40,F=8,A=3>[Dense 8x32 bias relu|...|Concat 64|...|Dense 32x3 bias identity]".
+  std::string shape_signature() const {
+    return "GraphQNetwork<N=" + std::to_string(N) + ",F=" + std::to_string(F) + ",A=" +
+           std::to_string(A) + ">[" + encoder_.describe() + "|" + graph_conv_.describe() + "|" +
+           graph_fc_.describe() + "|Concat " + std::to_string(concat_width) + "|" +
+           policy_.describe() + "|" + head_.describe() + "]";
+  }
+
+ private:
+  struct Uninitialised {};
+  GraphQNetwork(int max_batch, Uninitialised)
+      : max_batch_(check_max_batch(max_batch)),
+        encoder_(max_batch * N),
+        graph_conv_(max_batch * N),
+        graph_fc_(max_batch * N),
+        policy_(max_batch * N),
+        head_(max_batch * N),
+        params_(parameter_count, Scalar(0)),
+        concat_(static_cast<std::size_t>(max_batch) * N * concat_width, Scalar(0)),
+        q_(q_matrix::Zero(static_cast<Eigen::Index>(max_batch) * N, A)) {
+    if constexpr (Cap::trainable) {
+      grads_.assign(parameter_count, Scalar(0));
+      dq_masked_.assign(static_cast<std::size_t>(max_batch) * N * A, Scalar(0));
+      d_graph_.assign(static_cast<std::size_t>(max_batch) * N * graph_width, Scalar(0));
+      d_encoder_.assign(static_cast<std::size_t>(max_batch) * N * encoder_width, Scalar(0));
+    }
+  }
+  static int check_max_batch(int b) {
+    if (b < 1) throw std::invalid_argument("GraphQNetwork: max_batch = " + std::to_string(b) + ", expected >= 1");
+    return b;
+  }
+
+  int max_batch_;
+  int rows_ = 0;
+  const std::uint8_t* mask_ = nullptr;
+  encoder_chain encoder_;
+  graph_conv_layer graph_conv_;
+  graph_fc_chain graph_fc_;
+  policy_chain policy_;
+  head_layer head_;
+  std::vector<Scalar> params_, grads_;
+  std::vector<Scalar> concat_, dq_masked_, d_graph_, d_encoder_;
+  q_matrix q_;
+};
+
+}  // namespace grl
