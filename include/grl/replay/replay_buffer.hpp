@@ -1,0 +1,326 @@
+#pragma once
+// Experience replay for graph observations, compact enough for 10^6 transitions of the ramp
+// scenario: each state is stored once (a transition's s' is the next stored entry of the
+// same episode), adjacency and mask are bit-packed, features are float, actions one byte.
+// For 40 nodes × 8 features an entry is 1544 bytes (features 1280, adjacency 200, mask 8,
+// reward 8, actions 40, flags), i.e. ≤ 2 KB per transition.
+//
+// Storage grows in chunks as entries arrive (nothing of the capacity is allocated up front);
+// a push that opens a new chunk allocates, every other push does not, and once the ring is
+// full nothing allocates again. Sampling is uniform over the stored transitions and writes
+// into a caller-owned, preallocated ReplaySample.
+
+#include <grl/graph/observation.hpp>
+#include <grl/io/binary.hpp>
+#include <grl/nn/random.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace grl {
+
+/// Preallocated output of ReplayBuffer::sample: `size()` transitions (s, a, r, s', done).
+template <int N, int F, class Scalar = float>
+struct ReplaySample {
+  using observation_type = GraphObservation<N, F, Scalar>;
+
+  explicit ReplaySample(int max_batch)
+      : states(check(max_batch)), next_states(max_batch), actions(max_batch),
+        rewards(max_batch), done(max_batch), indices(max_batch), size_(max_batch) {}
+
+  int size() const { return size_; }
+  int max_size() const { return static_cast<int>(states.size()); }
+  void resize(int b) {
+    if (b < 1 || b > max_size()) {
+      throw std::invalid_argument("ReplaySample::resize: batch " + std::to_string(b) +
+                                  ", expected 1.." + std::to_string(max_size()));
+    }
+    size_ = b;
+  }
+
+  std::vector<observation_type> states;
+  std::vector<observation_type> next_states;
+  std::vector<ActionVector<N>> actions;
+  std::vector<Scalar> rewards;
+  std::vector<std::uint8_t> done;  ///< 1: s' is terminal (truncation is not)
+  std::vector<std::int64_t> indices;
+
+ private:
+  static std::size_t check(int max_batch) {
+    if (max_batch < 1) {
+      throw std::invalid_argument("ReplaySample: max_batch " + std::to_string(max_batch) +
+                                  ", expected ≥ 1");
+    }
+    return static_cast<std::size_t>(max_batch);
+  }
+  int size_;
+};
+
+template <int N, int F, class Scalar = float>
+class ReplayBuffer {
+ public:
+  using observation_type = GraphObservation<N, F, Scalar>;
+  using actions_type = ActionVector<N>;
+  using sample_type = ReplaySample<N, F, Scalar>;
+
+  static constexpr int adjacency_words = (N * N + 63) / 64;
+  static constexpr int mask_words = (N + 63) / 64;
+
+  /// One stored state and, when has_next, the transition that leaves it.
+  struct Entry {
+    std::array<float, static_cast<std::size_t>(N) * F> features;
+    std::array<std::uint64_t, adjacency_words> adjacency;  ///< bit k = adjacency.data()[k]
+    std::array<std::uint64_t, mask_words> mask;
+    double reward;
+    std::array<std::uint8_t, N> actions;
+    std::uint8_t flags;
+  };
+  static constexpr std::size_t bytes_per_transition = sizeof(Entry);
+
+  /// `capacity`: stored states (each but an episode's last carries one transition), ≥ 2.
+  /// `chunk_entries`: growth step of the storage.
+  explicit ReplayBuffer(std::int64_t capacity, std::int64_t chunk_entries = 1024)
+      : capacity_(capacity), chunk_(chunk_entries) {
+    if (capacity < 2) {
+      throw std::invalid_argument("ReplayBuffer: capacity " + std::to_string(capacity) +
+                                  ", expected ≥ 2 (a transition needs two states)");
+    }
+    if (chunk_entries < 1) {
+      throw std::invalid_argument("ReplayBuffer: chunk_entries " +
+                                  std::to_string(chunk_entries) + ", expected ≥ 1");
+    }
+    if (chunk_ > capacity_) chunk_ = capacity_;
+    chunks_.reserve(static_cast<std::size_t>((capacity_ + chunk_ - 1) / chunk_));
+  }
+
+  /// Stores (s, a, r, s'). When s is the s' of the previous push and that push neither ended
+  /// nor truncated the episode, s is not stored again. `done`: s' is terminal (no bootstrap);
+  /// `truncated`: the episode stops at s' but s' still bootstraps. Actions of slots with
+  /// mask 0 are not stored; others must lie in [0, 255].
+  void push(const observation_type& s, const actions_type& a, double reward,
+            const observation_type& s_next, bool done, bool truncated) {
+    if (!(open_ && stored_ > 0 && matches(entry(newest()), s))) write_state(s);
+    Entry& e = entry(newest());
+    for (int n = 0; n < N; ++n) {
+      if (s.mask(n) != 0 && (a(n) < 0 || a(n) > 255)) {
+        throw std::invalid_argument("ReplayBuffer::push: action " + std::to_string(a(n)) +
+                                    " of slot " + std::to_string(n) + ", expected 0..255");
+      }
+      e.actions[n] = s.mask(n) != 0 ? static_cast<std::uint8_t>(a(n)) : 0;
+    }
+    e.reward = reward;
+    e.flags = static_cast<std::uint8_t>(flag_has_next | (done ? flag_done : 0));
+    ++transitions_;
+    // Written after e is complete: if it overwrites the oldest entry, that is never e.
+    write_state(s_next);
+    open_ = !(done || truncated);
+  }
+
+  /// Transitions available for sampling.
+  std::int64_t size() const { return transitions_; }
+  std::int64_t capacity() const { return capacity_; }
+  std::int64_t stored_states() const { return stored_; }
+  bool empty() const { return transitions_ == 0; }
+  /// Bytes of entry storage allocated so far (grows by chunks up to capacity).
+  std::size_t allocated_bytes() const {
+    std::size_t total = 0;
+    for (std::size_t c = 0; c < chunks_.size(); ++c) total += chunk_size(c) * sizeof(Entry);
+    return total;
+  }
+
+  /// Fills out.size() transitions drawn uniformly (with replacement) from the buffer.
+  void sample(Rng& rng, sample_type& out) const {
+    if (transitions_ == 0) throw std::logic_error("ReplayBuffer::sample: the buffer is empty");
+    for (int i = 0; i < out.size(); ++i) {
+      // Rejection over stored states: uniform over those carrying a transition; at most
+      // one state per episode is rejected, so the expected number of draws is < 2.
+      std::int64_t p;
+      do {
+        p = static_cast<std::int64_t>(rng.below(static_cast<std::uint64_t>(stored_)));
+      } while ((entry(p).flags & flag_has_next) == 0);
+      out.indices[i] = p;
+      load(p, out.states[i], out.next_states[i], out.actions[i], out.rewards[i], out.done[i]);
+    }
+  }
+
+  /// The transition stored at ring position p (p must carry one): for tests and tools.
+  void load(std::int64_t p, observation_type& s, observation_type& s_next, actions_type& a,
+            Scalar& reward, std::uint8_t& done) const {
+    const Entry& e = entry(p);
+    if ((e.flags & flag_has_next) == 0) {
+      throw std::out_of_range("ReplayBuffer::load: position " + std::to_string(p) +
+                              " holds no transition");
+    }
+    unpack(e, s);
+    unpack(entry((p + 1) % capacity_), s_next);
+    for (int n = 0; n < N; ++n) a(n) = e.actions[n];
+    reward = static_cast<Scalar>(e.reward);
+    done = (e.flags & flag_done) != 0 ? 1 : 0;
+  }
+  bool has_transition(std::int64_t p) const {
+    return p >= 0 && p < stored_ && (entry(p).flags & flag_has_next) != 0;
+  }
+
+  void clear() {
+    stored_ = transitions_ = write_ = 0;
+    open_ = false;
+  }
+
+  /// Binary dump for checkpoints (entries as stored; same build and shapes to read back).
+  void write(io::ByteWriter& w) const {
+    w.put<std::int64_t>(capacity_);
+    w.put<std::int64_t>(static_cast<std::int64_t>(sizeof(Entry)));
+    w.put<std::int64_t>(stored_);
+    w.put<std::int64_t>(transitions_);
+    w.put<std::int64_t>(write_);
+    w.put<std::uint8_t>(open_ ? 1 : 0);
+    for (std::int64_t p = 0; p < stored_; ++p) w.put(entry(p));
+  }
+  void read(io::ByteReader& r) {
+    const auto capacity = r.get<std::int64_t>("replay capacity");
+    if (capacity != capacity_) {
+      throw io::CheckpointError(r.what() + ": replay capacity " + std::to_string(capacity) +
+                                ", this buffer has " + std::to_string(capacity_));
+    }
+    const auto entry_size = r.get<std::int64_t>("replay entry size");
+    if (entry_size != static_cast<std::int64_t>(sizeof(Entry))) {
+      throw io::CheckpointError(r.what() + ": replay entry size " + std::to_string(entry_size) +
+                                ", expected " + std::to_string(sizeof(Entry)));
+    }
+    const auto stored = r.get<std::int64_t>("replay stored states");
+    const auto transitions = r.get<std::int64_t>("replay transitions");
+    const auto write_pos = r.get<std::int64_t>("replay write position");
+    const auto open = r.get<std::uint8_t>("replay open flag");
+    if (stored < 0 || stored > capacity_ || transitions < 0 || transitions > std::max<std::int64_t>(stored - 1, 0) ||
+        write_pos < 0 || write_pos >= capacity_ || open > 1 ||
+        (stored < capacity_ && write_pos != stored)) {
+      throw io::CheckpointError(r.what() + ": inconsistent replay counters (stored " +
+                                std::to_string(stored) + ", transitions " +
+                                std::to_string(transitions) + ", write position " +
+                                std::to_string(write_pos) + ")");
+    }
+    // Checked against the bytes present before any chunk is allocated.
+    auto bytes = r.take(static_cast<std::size_t>(stored) * sizeof(Entry), "replay entries");
+    clear();
+    for (std::int64_t p = 0; p < stored; ++p) {
+      ensure_allocated(p);
+      std::memcpy(&entry(p), bytes.data() + static_cast<std::size_t>(p) * sizeof(Entry),
+                  sizeof(Entry));
+    }
+    stored_ = stored;
+    transitions_ = transitions;
+    write_ = write_pos;
+    open_ = open != 0;
+    // A transition's successor must be a stored state: the newest entry carries none.
+    std::int64_t counted = 0;
+    for (std::int64_t p = 0; p < stored_; ++p) counted += (entry(p).flags & flag_has_next) != 0;
+    if (counted != transitions_ || (stored_ > 0 && (entry(newest()).flags & flag_has_next) != 0)) {
+      clear();
+      throw io::CheckpointError(r.what() + ": replay entries disagree with the counters (" +
+                                std::to_string(counted) + " transitions flagged, " +
+                                std::to_string(transitions) + " recorded)");
+    }
+  }
+
+ private:
+  static constexpr std::uint8_t flag_has_next = 1;
+  static constexpr std::uint8_t flag_done = 2;
+
+  std::int64_t newest() const { return (write_ + capacity_ - 1) % capacity_; }
+
+  std::size_t chunk_size(std::size_t c) const {
+    const std::int64_t begin = static_cast<std::int64_t>(c) * chunk_;
+    return static_cast<std::size_t>(std::min(chunk_, capacity_ - begin));
+  }
+  void ensure_allocated(std::int64_t p) {
+    const auto c = static_cast<std::size_t>(p / chunk_);
+    while (chunks_.size() <= c) {
+      chunks_.push_back(std::make_unique_for_overwrite<Entry[]>(chunk_size(chunks_.size())));
+    }
+  }
+  Entry& entry(std::int64_t p) {
+    return chunks_[static_cast<std::size_t>(p / chunk_)][static_cast<std::size_t>(p % chunk_)];
+  }
+  const Entry& entry(std::int64_t p) const {
+    return chunks_[static_cast<std::size_t>(p / chunk_)][static_cast<std::size_t>(p % chunk_)];
+  }
+
+  void write_state(const observation_type& s) {
+    ensure_allocated(write_);
+    Entry& e = entry(write_);
+    if (write_ < stored_ && (e.flags & flag_has_next) != 0) --transitions_;  // overwritten
+    pack(s, e);
+    e.flags = 0;
+    write_ = (write_ + 1) % capacity_;
+    if (stored_ < capacity_) ++stored_;
+  }
+
+  static void pack(const observation_type& s, Entry& e) {
+    for (int r = 0; r < N; ++r) {
+      for (int c = 0; c < F; ++c) e.features[r * F + c] = static_cast<float>(s.features(r, c));
+    }
+    e.adjacency.fill(0);
+    const std::uint8_t* adj = s.adjacency.data();
+    for (int k = 0; k < N * N; ++k) {
+      e.adjacency[k >> 6] |= static_cast<std::uint64_t>(adj[k] != 0) << (k & 63);
+    }
+    e.mask.fill(0);
+    for (int n = 0; n < N; ++n) {
+      e.mask[n >> 6] |= static_cast<std::uint64_t>(s.mask(n) != 0) << (n & 63);
+    }
+    std::memset(e.actions.data(), 0, e.actions.size());
+    e.reward = 0.0;
+  }
+
+  static void unpack(const Entry& e, observation_type& s) {
+    for (int r = 0; r < N; ++r) {
+      for (int c = 0; c < F; ++c) s.features(r, c) = static_cast<Scalar>(e.features[r * F + c]);
+    }
+    std::uint8_t* adj = s.adjacency.data();
+    for (int k = 0; k < N * N; ++k) {
+      adj[k] = static_cast<std::uint8_t>((e.adjacency[k >> 6] >> (k & 63)) & 1U);
+    }
+    for (int n = 0; n < N; ++n) {
+      s.mask(n) = static_cast<std::uint8_t>((e.mask[n >> 6] >> (n & 63)) & 1U);
+    }
+  }
+
+  /// Is s the state stored in e (as packing would store it)?
+  static bool matches(const Entry& e, const observation_type& s) {
+    for (int r = 0; r < N; ++r) {
+      for (int c = 0; c < F; ++c) {
+        if (e.features[r * F + c] != static_cast<float>(s.features(r, c))) return false;
+      }
+    }
+    for (int n = 0; n < N; ++n) {
+      if (((e.mask[n >> 6] >> (n & 63)) & 1U) != static_cast<std::uint64_t>(s.mask(n) != 0)) {
+        return false;
+      }
+    }
+    const std::uint8_t* adj = s.adjacency.data();
+    for (int k = 0; k < N * N; ++k) {
+      if (((e.adjacency[k >> 6] >> (k & 63)) & 1U) != static_cast<std::uint64_t>(adj[k] != 0)) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  std::int64_t capacity_;
+  std::int64_t chunk_;
+  std::vector<std::unique_ptr<Entry[]>> chunks_;
+  std::int64_t stored_ = 0;       ///< entries holding a state (≤ capacity)
+  std::int64_t transitions_ = 0;  ///< entries with has_next
+  std::int64_t write_ = 0;        ///< ring position of the next state
+  bool open_ = false;             ///< the newest state may be continued by the next push
+};
+
+}  // namespace grl
