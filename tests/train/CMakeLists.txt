@@ -9,3 +9,9 @@ if(TARGET nlohmann_json::nlohmann_json)
     LIBS nlohmann_json::nlohmann_json LABELS train)
   target_include_directories(train_config PRIVATE ${PROJECT_SOURCE_DIR}/examples/grl-train)
 endif()
+
+# scripts/sweep with a stand-in grl-train (the grid, skipping, resuming, failures).
+add_test(NAME train:sweep_script
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep.py
+          ${PROJECT_SOURCE_DIR}/scripts/sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep_work)
+set_tests_properties(train:sweep_script PROPERTIES LABELS train)

@@ -1,0 +1,11 @@
+# scripts/report (issue 6) on a synthetic sweep; needs /usr/bin/python3 with matplotlib.
+execute_process(COMMAND /usr/bin/python3 -c "import matplotlib"
+  RESULT_VARIABLE _grl_no_matplotlib OUTPUT_QUIET ERROR_QUIET)
+if(_grl_no_matplotlib EQUAL 0)
+  add_test(NAME report:synthetic_sweep
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py
+            ${PROJECT_SOURCE_DIR}/scripts/report ${CMAKE_CURRENT_BINARY_DIR}/work)
+  set_tests_properties(report:synthetic_sweep PROPERTIES LABELS report)
+else()
+  message(STATUS "grl: report tests skipped (/usr/bin/python3 has no matplotlib)")
+endif()
