@@ -3,8 +3,11 @@
 // and its forward-only twin InferenceNetwork (no gradient buffers), for target networks.
 
 #include <grl/graph/adjacency.hpp>
+#include <grl/nn/activation.hpp>
 #include <grl/nn/chain.hpp>
 #include <grl/nn/concepts.hpp>
+#include <grl/nn/dense.hpp>
+#include <grl/nn/graph_conv.hpp>
 #include <grl/nn/random.hpp>
 
 #include <cstdint>

@@ -1,0 +1,12 @@
+grl_add_doctest(nn_kernels SOURCES test_kernels.cpp LABELS nn)
+grl_add_doctest(nn_layers SOURCES test_dense.cpp test_graph_conv.cpp LABELS nn)
+grl_add_doctest(nn_chain SOURCES test_chain.cpp LABELS nn)
+grl_add_doctest(nn_optimizer SOURCES test_optimizer.cpp test_init.cpp LABELS nn)
+
+# Every allocation fails this binary: Eigen's runtime guard plus a counting operator new.
+grl_add_doctest(nn_noalloc SOURCES test_noalloc.cpp LABELS nn)
+target_compile_definitions(nn_noalloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+
+grl_add_compile_fail(nn_width_mismatch compile_fail_width_mismatch.cpp)
+grl_add_compile_fail(nn_non_layer_in_slot compile_fail_non_layer.cpp)
+grl_add_compile_fail(nn_bad_activation compile_fail_bad_activation.cpp)

@@ -1,0 +1,142 @@
+// GraphConv: a hand-computed 4-node graph, finite-difference gradients on both aggregation
+// paths (including a non-symmetric Â, so backward must use Âᵀ), and dense == CSR on random
+// graphs of several sizes and densities.
+
+#include "graph_fixtures.hpp"
+#include "layer_gradient_check.hpp"
+
+#include <grl/graph/batch.hpp>
+#include <grl/nn/graph_conv.hpp>
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <vector>
+
+using grl::DenseAggregation;
+using grl::GraphConvLayer;
+using grl::Identity;
+using grl::NoBias;
+using grl::ReLU;
+using grl::SparseAggregation;
+using grl::Trainable;
+using grl::WithBias;
+
+TEST_CASE_TEMPLATE("GraphConv on a hand-computed 4-node graph with an isolated node", Agg,
+                   DenseAggregation, SparseAggregation) {
+  // Path 0-1-2 plus node 3 alone, self-loops on all four: degrees 2, 3, 2, 1.
+  grl::GraphObservation<4, 2, double> obs;
+  for (int i = 0; i < 4; ++i) obs.adjacency(i, i) = 1;
+  obs.adjacency(0, 1) = obs.adjacency(1, 0) = 1;
+  obs.adjacency(1, 2) = obs.adjacency(2, 1) = 1;
+  obs.features << 1, 0,  //
+      0, 1,              //
+      2, 2,              //
+      3, -1;
+  grl::GraphBatch<4, 2, double> batch(1);
+  batch.set_graph(0, obs);
+
+  // W = [[1, 2], [0, -1]], b = [0, -1].
+  std::vector<double> p = {1, 2, 0, -1, 0, -1};
+  GraphConvLayer<2, 2, ReLU, WithBias, Agg, double, Trainable> conv(4);
+  const double* y = conv.forward(p.data(), batch.features_data(), 4, batch.adjacency());
+
+  // H = Â X with Â = [[1/2, 1/√6, 0, 0], [1/√6, 1/3, 1/√6, 0], [0, 1/√6, 1/2, 0], [0, 0, 0, 1]]:
+  // H0 = [1/2, 1/√6], H1 = [3/√6, 1/3 + 2/√6], H2 = [1, 1 + 1/√6], H3 = [3, -1].
+  // Z = H W + b = [h0, 2 h0 - h1 - 1]; Y = ReLU(Z).
+  const double s6 = std::sqrt(6.0);
+  const double expected[8] = {0.5, 0.0,                      // 1 - 1/√6 - 1 < 0
+                              3 / s6, 4 / s6 - 1.0 / 3 - 1,  // > 0
+                              1.0, 0.0,                      // 1 - 1/√6 - 1 < 0
+                              3.0, 6.0};
+  for (int k = 0; k < 8; ++k) CHECK(y[k] == doctest::Approx(expected[k]).epsilon(1e-14));
+  const double* h = conv.aggregated();
+  CHECK(h[2] == doctest::Approx(3 / s6).epsilon(1e-14));
+  CHECK(h[3] == doctest::Approx(1.0 / 3 + 2 / s6).epsilon(1e-14));
+}
+
+TEST_CASE_TEMPLATE("GraphConv gradients match finite differences", L,
+                   GraphConvLayer<4, 6, ReLU, NoBias, DenseAggregation, double, Trainable>,
+                   GraphConvLayer<4, 6, ReLU, NoBias, SparseAggregation, double, Trainable>,
+                   GraphConvLayer<8, 3, Identity, WithBias, DenseAggregation, double, Trainable>,
+                   GraphConvLayer<8, 3, Identity, WithBias, SparseAggregation, double, Trainable>,
+                   GraphConvLayer<32, 32, ReLU, WithBias, DenseAggregation, double, Trainable>,
+                   GraphConvLayer<32, 32, ReLU, WithBias, SparseAggregation, double, Trainable>) {
+  constexpr int In = L::input_width;
+  grl::Rng rng(5);
+  grl::GraphBatch<7, In, double> batch(3);
+  for (int b = 0; b < 3; ++b) batch.set_graph(b, grl::test::random_observation<7, In, double>(rng, 0.4));
+  grl::test::check_layer_gradients<L>(batch.rows(), batch.adjacency(), 31);
+}
+
+TEST_CASE_TEMPLATE("GraphConv backward uses the transpose of a non-symmetric Â", Agg,
+                   DenseAggregation, SparseAggregation) {
+  // A directed 5-node matrix with arbitrary weights, in both forms.
+  const int n = 5;
+  std::vector<int> rows, cols;
+  std::vector<double> vals, dense(n * n, 0.0);
+  grl::Rng rng(77);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (i == j || rng.uniform01() < 0.4) {
+        rows.push_back(i);
+        cols.push_back(j);
+        vals.push_back(rng.uniform(-1, 1));
+        dense[i * n + j] = vals.back();
+      }
+  const auto csr = grl::CsrMatrix<double>::from_sorted_triplets(n, rows, cols, vals);
+  auto adj = grl::AdjacencyView<double>::from_csr(csr);
+  adj.dense = dense.data();
+  adj.dense_stride = n * n;
+  grl::test::check_layer_gradients<GraphConvLayer<3, 4, Identity, NoBias, Agg, double, Trainable>>(
+      n, adj, 41);
+}
+
+namespace {
+
+template <int N>
+void dense_and_csr_agree(double density, std::uint64_t seed) {
+  constexpr int F = 16;
+  grl::Rng rng(seed);
+  grl::GraphBatch<N, F, double> batch(2);
+  for (int b = 0; b < 2; ++b) batch.set_graph(b, grl::test::random_observation<N, F, double>(rng, density));
+  using D = GraphConvLayer<F, 8, ReLU, WithBias, DenseAggregation, double, Trainable>;
+  using S = GraphConvLayer<F, 8, ReLU, WithBias, SparseAggregation, double, Trainable>;
+  D dense(batch.rows());
+  S sparse(batch.rows());
+  std::vector<double> p(D::parameter_count);
+  D::init_parameters(p.data(), rng);
+  const double* yd = dense.forward(p.data(), batch.features_data(), batch.rows(), batch.adjacency());
+  const double* ys = sparse.forward(p.data(), batch.features_data(), batch.rows(), batch.adjacency());
+  const auto dy = grl::test::random_vector(static_cast<std::size_t>(batch.rows()) * 8, seed + 1);
+  std::vector<double> gd(p.size()), gs(p.size());
+  const double* dxd = dense.backward(p.data(), gd.data(), dy.data());
+  const double* dxs = sparse.backward(p.data(), gs.data(), dy.data());
+  double worst = 0;
+  for (int k = 0; k < batch.rows() * 8; ++k) worst = std::max(worst, std::abs(yd[k] - ys[k]));
+  for (int k = 0; k < batch.rows() * F; ++k) worst = std::max(worst, std::abs(dxd[k] - dxs[k]));
+  for (std::size_t k = 0; k < p.size(); ++k) worst = std::max(worst, std::abs(gd[k] - gs[k]));
+  CHECK(worst < 1e-12);
+}
+
+}  // namespace
+
+TEST_CASE("dense and CSR aggregation agree on random graphs of several sizes and densities") {
+  for (double density : {0.0, 0.05, 0.3, 1.0}) {
+    dense_and_csr_agree<1>(density, 1);
+    dense_and_csr_agree<5>(density, 2);
+    dense_and_csr_agree<40>(density, 3);
+    dense_and_csr_agree<67>(density, 4);
+  }
+}
+
+TEST_CASE("GraphConv rejects rows that do not match the graphs, or a missing form") {
+  grl::GraphBatch<4, 2, double> batch(2);
+  GraphConvLayer<2, 2, ReLU, NoBias, SparseAggregation, double, Trainable> conv(8);
+  std::vector<double> p(4), x(16);
+  CHECK_THROWS_WITH_AS(conv.forward(p.data(), x.data(), 5, batch.adjacency()),
+                       doctest::Contains("rows = 5"), std::invalid_argument);
+  const std::vector<double> dense(16, 0.0);
+  CHECK_THROWS_WITH_AS(conv.forward(p.data(), x.data(), 4, grl::AdjacencyView<double>::from_dense(4, dense.data())),
+                       doctest::Contains("no CSR form"), std::invalid_argument);
+}
