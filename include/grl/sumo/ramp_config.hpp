@@ -48,9 +48,14 @@ struct RampScenarioConfig {
   int horizon = 2500;
   double step_length = 0.1;  ///< s
 
+  // Lane-change modes (SUMO bit fields). AVs under RL use 512 (only TraCI requests, safe gaps).
+  int hv_lane_change_mode = 513;        ///< reference HVs: FLOW's only_strategic_safe
+  int av_rule_lane_change_mode = 1617;  ///< rule-based AVs: FLOW's no_cooperative_safe (LC2013)
+
   ControlMode mode = ControlMode::rl;
   std::uint64_t seed = 1;
   std::string work_dir = "grl-sumo";  ///< generated scenario files and the netconvert cache
+  std::string netconvert = "netconvert";  ///< program that builds the network (PATH lookup)
 };
 
 /// DESIGN.md's `paper` preset (the default).

@@ -1,0 +1,35 @@
+#pragma once
+// What an episode of the ramp scenario achieved, and what happened in the last step.
+
+namespace grl::sumo {
+
+/// Episode metrics. Exits and collisions count from the episode start (warm-up included);
+/// steps, rewards and the AV speed count agent steps only.
+struct EpisodeMetrics {
+  int steps = 0;               ///< agent steps taken (after the warm-up)
+  int departed_hv = 0;
+  int departed_av = 0;
+  int own_ramp_exits = 0;      ///< AVs that took their own off-ramp
+  int wrong_ramp_exits = 0;    ///< AVs that took the other off-ramp
+  int highway_end_exits = 0;   ///< AVs that missed their ramp and drove to the highway's end
+  int collisions = 0;          ///< vehicles that entered a collision (a two-car crash counts 2)
+  double total_reward = 0.0;   ///< sum of the agent steps' rewards
+  double av_speed_sum = 0.0;   ///< m/s, over (AV on the highway, agent step) pairs
+  long av_speed_samples = 0;
+
+  int wrong_exits() const { return wrong_ramp_exits + highway_end_exits; }
+  /// Mean speed of AVs on the highway over the agent steps (m/s); 0 before any sample.
+  double mean_av_speed() const { return av_speed_samples > 0 ? av_speed_sum / static_cast<double>(av_speed_samples) : 0.0; }
+};
+
+/// Events of the last simulation step: steps without any are the steady state.
+struct StepEvents {
+  int departed = 0;
+  int arrived = 0;     ///< arrivals libsumo reports (highway end or off-ramp end)
+  int exited = 0;      ///< vehicles that entered an off-ramp
+  int rerouted = 0;    ///< routes set by the reference router
+  int colliding = 0;   ///< vehicles libsumo reports in collision
+  bool any() const { return departed + arrived + exited + rerouted + colliding > 0; }
+};
+
+}  // namespace grl::sumo

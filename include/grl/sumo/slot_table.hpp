@@ -1,0 +1,42 @@
+#pragma once
+// Per-slot vehicle state of the ramp scenario, filled from libsumo once per step and read by
+// the observation builder and the reward. Plain arrays: building tensors and rewards from it
+// needs no simulator, which is how the tests check them on constructed situations.
+
+#include <grl/sumo/ramp_sizes.hpp>
+
+#include <array>
+#include <cstdint>
+
+namespace grl::sumo {
+
+enum class SlotStatus : std::uint8_t {
+  empty,       ///< no vehicle has taken this slot yet
+  on_highway,  ///< on a highway edge or inside a highway junction
+  left         ///< took an off-ramp or reached the highway's end: never queried again
+};
+
+/// State of every node slot (HV k in slot k, AV k in slot num_hv + k, k in departure order).
+template <class Sizes>
+struct SlotTable {
+  static constexpr int size = Sizes::num_nodes;
+
+  std::array<SlotStatus, size> status{};
+  /// -1 for an HV, else the AV's ramp r (its intention is 1 + r).
+  std::array<std::int8_t, size> ramp{};
+  std::array<double, size> speed{};  ///< m/s
+  std::array<double, size> x{};      ///< m along the highway from its start
+  /// Lane on the last normal edge (0 = rightmost); kept while inside a junction.
+  std::array<std::int8_t, size> lane{};
+  /// Highway edge index while on a normal highway edge, -1 inside a junction.
+  std::array<std::int8_t, size> segment{};
+  /// This step: the lane changed within the penalty window of the previous change.
+  std::array<bool, size> lane_change_penalised{};
+
+  static constexpr bool is_av(int slot) { return slot >= Sizes::num_hv; }
+  bool present(int slot) const { return status[static_cast<std::size_t>(slot)] == SlotStatus::on_highway; }
+
+  void clear() { *this = SlotTable{}; }
+};
+
+}  // namespace grl::sumo

@@ -1,0 +1,245 @@
+// Episodes with real SUMO: protocol, metrics against the step log, tensors against libsumo's
+// getters, lane-change penalty recomputed from the observations, determinism, modes.
+#include "sumo_test_support.hpp"
+
+#include <libsumo/Lane.h>
+#include <libsumo/Simulation.h>
+#include <libsumo/Vehicle.h>
+
+#include <doctest/doctest.h>
+
+#include <array>
+#include <cmath>
+#include <set>
+#include <string>
+#include <vector>
+
+using grl::sumo::ControlMode;
+using grl_test::Env;
+
+namespace {
+
+int lane_of(const Env::observation_type& o, int i) {
+  for (int l = 0; l < Env::num_lanes; ++l) {
+    if (o.features(i, 2 + l) == 1.0f) return l;
+  }
+  return -1;
+}
+
+/// Runs an episode, checking per step what can be checked from the outside, and returns the
+/// number of agent steps. `recompute_lane_changes`: P_LC from the observations' lane one-hot.
+struct EpisodeLog {
+  std::vector<double> rewards;
+  std::vector<grl::sumo::RewardTerms> terms;
+  std::set<int> seen_slots;
+  double av_speed_sum = 0.0;  // from the features
+  long av_speed_samples = 0;
+  bool done = false;
+  bool truncated = false;
+  int penalised_changes = 0;
+};
+
+EpisodeLog run_episode(Env& env, std::uint64_t seed, std::uint32_t action_seed) {
+  EpisodeLog log;
+  grl_test::RandomActions actions(action_seed);
+  const auto& cfg = env.config();
+  Env::observation_type prev = env.reset(seed);
+  std::array<int, Env::num_nodes> last_change;
+  last_change.fill(-1000000);
+  for (int t = 1;; ++t) {
+    const grl::StepResult r = env.step(actions.next());
+    const auto& o = env.observation();
+    const auto& terms = env.reward_terms();
+    log.rewards.push_back(r.reward);
+    log.terms.push_back(terms);
+    const auto& w = cfg.weights;
+    REQUIRE(r.reward == doctest::Approx(w.intention * terms.intention + w.average_speed * terms.average_speed -
+                                        w.lane_change * terms.lane_change - w.collision * terms.collision));
+    int penalised = 0;
+    double speed = 0.0;
+    int avs = 0;
+    for (int i = 0; i < Env::num_nodes; ++i) {
+      if (o.adjacency(i, i) == 1) log.seen_slots.insert(i);
+      if (o.mask(i) == 0) continue;
+      speed += o.features(i, 0);
+      ++avs;
+      if (prev.mask(i) == 1 && lane_of(prev, i) != lane_of(o, i)) {
+        penalised += (t - last_change[static_cast<std::size_t>(i)] < cfg.lane_change_window) ? 1 : 0;
+        last_change[static_cast<std::size_t>(i)] = t;
+      }
+    }
+    log.av_speed_sum += speed * cfg.av_max_speed;
+    log.av_speed_samples += avs;
+    if (avs > 0) REQUIRE(terms.average_speed == doctest::Approx(speed / avs).epsilon(1e-5));
+    REQUIRE(terms.lane_change == penalised);
+    log.penalised_changes += penalised;
+    prev = o;
+    if (r.done || r.truncated) {
+      log.done = r.done;
+      log.truncated = r.truncated;
+      break;
+    }
+  }
+  return log;
+}
+
+void check_metrics_match_log(const Env& env, const EpisodeLog& log) {
+  const auto& m = env.metrics();
+  CHECK(m.steps == static_cast<int>(log.rewards.size()));
+  double total = 0.0, collisions = 0.0;
+  for (double r : log.rewards) total += r;
+  for (const auto& t : log.terms) collisions += t.collision;
+  CHECK(m.total_reward == doctest::Approx(total));
+  CHECK(m.collisions >= collisions);  // metrics also count the warm-up
+  CHECK(m.av_speed_samples == log.av_speed_samples);
+  CHECK(m.mean_av_speed() == doctest::Approx(log.av_speed_sum / static_cast<double>(log.av_speed_samples)).epsilon(1e-5));
+  CHECK(m.departed_hv == Env::num_hv);
+  CHECK(m.departed_av == Env::num_av);
+  CHECK(m.own_ramp_exits + m.wrong_ramp_exits + m.highway_end_exits == Env::num_av);
+  CHECK(log.seen_slots.size() == static_cast<std::size_t>(Env::num_nodes));  // all 40 appeared
+}
+
+}  // namespace
+
+TEST_CASE("rule-based episode: all 40 vehicles appear, ends with every AV gone, plausible exits") {
+  Env env(grl_test::sumo_config("episode_rule", ControlMode::rule_based));
+  const EpisodeLog log = run_episode(env, 11, 1);
+  CHECK(log.done);
+  CHECK_FALSE(log.truncated);
+  CHECK(env.observation().mask.cast<int>().sum() == 0);
+  check_metrics_match_log(env, log);
+  const auto& m = env.metrics();
+  // LC2013 with the ramp in the route: most AVs exit at their ramp (SUMO.md: about 10.7 of
+  // 20 in the reference's setting; this scenario's paper values give more).
+  CHECK(m.own_ramp_exits >= 8);
+  CHECK(m.wrong_ramp_exits == 0);
+  CHECK(m.steps > 300);
+  CHECK(m.steps < env.config().horizon);
+  CHECK(m.mean_av_speed() > 5.0);
+  CHECK(m.mean_av_speed() <= env.config().av_max_speed * 1.2);
+  CHECK(env.episode_over());
+  CHECK_THROWS_AS(env.step(Env::actions_type::Ones()), std::logic_error);
+}
+
+TEST_CASE("RL episode under random actions: metrics and the lane-change penalty match the step log") {
+  Env env(grl_test::sumo_config("episode_rl"));
+  const EpisodeLog log = run_episode(env, 5, 2);
+  CHECK(log.done);
+  check_metrics_match_log(env, log);
+  CHECK(log.penalised_changes > 0);  // random actions change lanes often
+  const auto& m = env.metrics();
+  CHECK(m.own_ramp_exits >= 1);
+  CHECK(m.highway_end_exits >= 1);  // random lane choice misses ramps
+  CHECK(m.wrong_ramp_exits == 0);   // the router only ever sends an AV to its own ramp
+}
+
+TEST_CASE("tensors at sampled steps equal libsumo's getters, adjacency and mask rules hold") {
+  Env env(grl_test::sumo_config("episode_tensors"));
+  const auto& cfg = env.config();
+  grl_test::RandomActions actions(3);
+  env.reset(21);
+  int checked_rows = 0;
+  for (int t = 1; t <= 1500; ++t) {
+    const grl::StepResult r = env.step(actions.next());
+    if (r.done || r.truncated) break;
+    if (t % 37 != 0) continue;
+    const auto& o = env.observation();
+    CHECK(o.adjacency == o.adjacency.transpose());
+    const auto live = libsumo::Vehicle::getIDList();
+    for (int i = 0; i < Env::num_nodes; ++i) {
+      const std::string& id = env.vehicle_id(i);
+      const bool in_sim = !id.empty() && std::find(live.begin(), live.end(), id) != live.end();
+      const std::string road = in_sim ? libsumo::Vehicle::getRoadID(id) : "";
+      const bool on_highway = road.rfind("highway_", 0) == 0 || road.rfind(":highway_", 0) == 0;
+      CAPTURE(id);
+      CAPTURE(road);
+      CHECK((o.adjacency(i, i) == 1) == on_highway);  // self-loop exactly for present vehicles
+      CHECK((o.mask(i) == 1) == (on_highway && i >= Env::num_hv));
+      if (!on_highway) {
+        CHECK(o.features.row(i).isZero());
+        CHECK(o.adjacency.row(i).cast<int>().sum() == 0);
+        continue;
+      }
+      const double vmax = i >= Env::num_hv ? cfg.av_max_speed : cfg.hv_max_speed;
+      CHECK(o.features(i, 0) * vmax == doctest::Approx(libsumo::Vehicle::getSpeed(id)).epsilon(1e-5));
+      if (road[0] != ':') {  // inside a junction the lane of the edge before is kept
+        CHECK(lane_of(o, i) == libsumo::Vehicle::getLaneIndex(id));
+        // Along the (straight) highway X is the x coordinate of the vehicle's front.
+        CHECK(o.features(i, 1) * cfg.highway_length ==
+              doctest::Approx(libsumo::Vehicle::getPosition(id).x).epsilon(1e-4));
+        ++checked_rows;
+      }
+      for (int j = 0; j < Env::num_nodes; ++j) {
+        if (j == i || o.adjacency(j, j) == 0) continue;
+        const bool av_i = i >= Env::num_hv, av_j = j >= Env::num_hv;
+        const double dx = std::abs(o.features(i, 1) - o.features(j, 1)) * cfg.highway_length;
+        const bool expected = (av_i && av_j) || (av_i != av_j && dx < cfg.sensing_range);
+        if (std::abs(dx - cfg.sensing_range) > 1e-3) CHECK((o.adjacency(i, j) == 1) == expected);
+      }
+    }
+  }
+  CHECK(checked_rows > 200);
+}
+
+TEST_CASE("same seed and actions give identical trajectories, different seeds differ") {
+  Env env(grl_test::sumo_config("episode_determinism"));
+  auto record = [&](std::uint64_t seed) {
+    std::vector<Env::observation_type> obs{env.reset(seed)};
+    std::vector<double> rewards;
+    grl_test::RandomActions actions(9);
+    for (int t = 0; t < 600; ++t) {
+      const grl::StepResult r = env.step(actions.next());
+      obs.push_back(env.observation());
+      rewards.push_back(r.reward);
+      if (r.done || r.truncated) break;
+    }
+    return std::make_pair(obs, rewards);
+  };
+  const auto a = record(42);
+  const auto b = record(42);
+  REQUIRE(a.first.size() == b.first.size());
+  bool same = true;
+  for (std::size_t k = 0; k < a.first.size(); ++k) same = same && a.first[k] == b.first[k];
+  CHECK(same);
+  CHECK(a.second == b.second);
+  const auto c = record(43);
+  bool differ = c.first.size() != a.first.size() || c.second != a.second;
+  for (std::size_t k = 0; !differ && k < a.first.size(); ++k) differ = !(a.first[k] == c.first[k]);
+  CHECK(differ);
+}
+
+TEST_CASE("modes: lane-change modes per control mode, the safe RL mode runs an episode") {
+  for (ControlMode mode : {ControlMode::rl, ControlMode::rl_safe, ControlMode::rule_based}) {
+    // One environment at a time: libsumo is one simulation per process.
+    Env env(grl_test::sumo_config("episode_modes", mode));
+    CHECK(env.mode() == mode);
+    env.reset(4);
+    grl_test::RandomActions actions(4);
+    grl::StepResult r;
+    int commands = 0;
+    do {
+      r = env.step(actions.next());
+      commands += env.commands_sent();
+    } while (!r.done && !r.truncated && env.metrics().steps < 300);
+    for (int i = 0; i < Env::num_nodes; ++i) {
+      if (!env.slots().present(i)) continue;
+      const int expected = i < Env::num_hv ? env.config().hv_lane_change_mode
+                           : mode == ControlMode::rule_based ? env.config().av_rule_lane_change_mode
+                                                             : 512;
+      CHECK(libsumo::Vehicle::getLaneChangeMode(env.vehicle_id(i)) == expected);
+    }
+    if (mode == ControlMode::rule_based) {
+      CHECK(commands == 0);
+      int checked = 0;
+      for (int i = Env::num_hv; i < Env::num_nodes; ++i) {
+        if (!env.slots().present(i)) continue;
+        const std::string ramp = "off_ramp_" + std::to_string(env.slots().ramp[static_cast<std::size_t>(i)]);
+        CHECK(libsumo::Vehicle::getRoute(env.vehicle_id(i)).back() == ramp);
+        ++checked;
+      }
+      CHECK(checked > 0);
+    } else {
+      CHECK(commands > 0);
+    }
+  }
+}
