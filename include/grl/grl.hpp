@@ -11,3 +11,7 @@
 #include <grl/nn/optimizer.hpp>
 #include <grl/nn/parameters.hpp>
 #include <grl/rl/q_network.hpp>
+#include <grl/rl/agents.hpp>
+#include <grl/replay/replay_buffer.hpp>
+#include <grl/io/checkpoint.hpp>
+#include <grl/env/leader_lane_env.hpp>

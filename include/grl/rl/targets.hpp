@@ -169,10 +169,11 @@ void compute_targets(const QMatrix& q_next_target, const QMatrix& q_next_online,
   }
 }
 
-/// Mean loss over the slots present in s; writes dL/dQ into dq (same shape as q).
+/// Mean loss over the slots present in s; writes dL/dQ into dq (same shape as q; a matrix
+/// or a block such as dq.topRows(rows)).
 template <LossPolicy Loss, class QMatrix, class DqMatrix, class Scalar>
 Scalar td_loss(const Loss& loss, const QMatrix& q, std::span<const Scalar> targets,
-               const TdBatch<Scalar>& batch, DqMatrix& dq) {
+               const TdBatch<Scalar>& batch, DqMatrix&& dq) {
   batch.check(q.rows(), static_cast<int>(q.cols()));
   dq.setZero();
   int present = 0;

@@ -1,0 +1,398 @@
+#pragma once
+// The DQN-family agent: one Q-network shared by all AV slots (the paper's parameter
+// sharing), a forward-only target network, a target rule, a loss, Adam, replay and
+// exploration, all chosen at compile time and configured by AgentParameters.
+//
+// Protocol per environment step: a = act(s); (r, done, truncated) = env.step(a);
+// observe(s, a, r, s', result). observe() stores the transition, runs an update every
+// update_interval steps once the replay holds replay_start_size transitions, and syncs the
+// target network (soft with τ, hard for τ = 1) every target_update_interval steps. Steps are
+// counted by observe(); exploring act() uses that count for the random phase and ε.
+// Same parameters and seed → bit-identical actions, losses and weights. act() and update()
+// allocate nothing once constructed (tests/rl/test_agent_nomalloc.cpp).
+//
+// References: DQN, Mnih et al. 2015; Double DQN, van Hasselt et al. 2016; Dueling, Wang et
+// al. 2016 (the head lives in the network); GRL for mixed traffic, Liu et al. (the paper).
+
+#include <grl/env/environment.hpp>
+#include <grl/graph/observation.hpp>
+#include <grl/io/checkpoint.hpp>
+#include <grl/nn/optimizer.hpp>
+#include <grl/nn/random.hpp>
+#include <grl/replay/replay_buffer.hpp>
+#include <grl/rl/exploration.hpp>
+#include <grl/rl/parameters.hpp>
+#include <grl/rl/targets.hpp>
+
+#include <concepts>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace grl {
+
+/// What the agent needs from a Q-network (GraphQNetwork satisfies it).
+template <class T>
+concept QNetwork =
+    requires {
+      { T::num_nodes } -> std::convertible_to<int>;
+      { T::num_features } -> std::convertible_to<int>;
+      { T::num_actions } -> std::convertible_to<int>;
+      typename T::scalar_type;
+      typename T::batch_type;
+      typename T::q_matrix;
+      typename T::inference_type;
+    } && std::constructible_from<T, int, std::uint64_t> &&
+    std::constructible_from<typename T::inference_type, const T&> &&
+    requires(T& net, const T& cnet, typename T::inference_type& target,
+             const typename T::batch_type& batch, const typename T::q_matrix& dq) {
+      { net.forward(batch) } -> std::same_as<const typename T::q_matrix&>;
+      net.backward(dq);
+      { net.parameters() } -> std::same_as<std::span<typename T::scalar_type>>;
+      { net.gradients() } -> std::same_as<std::span<typename T::scalar_type>>;
+      { cnet.shape_signature() } -> std::convertible_to<std::string>;
+      { target.forward(batch) } -> std::same_as<const typename T::q_matrix&>;
+      { target.parameters() } -> std::same_as<std::span<typename T::scalar_type>>;
+    };
+
+/// Statistics accumulated since the last take_episode_stats().
+struct EpisodeStats {
+  std::int64_t steps = 0;    ///< observe() calls
+  std::int64_t updates = 0;  ///< gradient steps
+  double total_reward = 0;   ///< sum of observed rewards
+  /// Mean loss of the updates; NaN when there was none.
+  double mean_loss = std::numeric_limits<double>::quiet_NaN();
+  /// Mean over act() calls and present AV slots of max_a Q; NaN when no AV acted.
+  double average_q = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// @tparam Network  a QNetwork (GraphQNetwork with PlainHead or DuelingHead, or your own)
+/// @tparam Target   PlainTarget or DoubleTarget (any TargetRule)
+/// @tparam Loss     ConfiguredLoss (AgentParameters::loss), SquaredLoss, HuberLoss, ...
+template <QNetwork Network, TargetRule Target = PlainTarget, LossPolicy Loss = ConfiguredLoss>
+class Agent {
+ public:
+  static constexpr int num_nodes = Network::num_nodes;
+  static constexpr int num_features = Network::num_features;
+  static constexpr int num_actions = Network::num_actions;
+  using network_type = Network;
+  using target_network_type = typename Network::inference_type;
+  using target_rule = Target;
+  using loss_type = Loss;
+  using scalar_type = typename Network::scalar_type;
+  using q_matrix = typename Network::q_matrix;
+  using observation_type = GraphObservation<num_nodes, num_features, scalar_type>;
+  using actions_type = ActionVector<num_nodes>;
+  using replay_type = ReplayBuffer<num_nodes, num_features, scalar_type>;
+
+  explicit Agent(const AgentParameters& p = {})
+      : params_(validated(p)),
+        online_(static_cast<int>(p.batch_size), p.seed),
+        target_(online_),
+        adam_(online_.parameters().size(), adam_options(p)),
+        loss_(p),
+        exploration_(p),
+        replay_(p.replay_capacity),
+        rng_(p.seed ^ 0x5eed0f0a9e7u),
+        act_batch_(1),
+        batch_s_(static_cast<int>(p.batch_size)),
+        batch_next_(static_cast<int>(p.batch_size)),
+        sample_(static_cast<int>(p.batch_size)),
+        dq_(q_matrix::Zero(static_cast<Eigen::Index>(p.batch_size) * num_nodes, num_actions)) {
+    const auto rows = static_cast<std::size_t>(p.batch_size) * num_nodes;
+    td_actions_.assign(rows, 0);
+    td_mask_.assign(rows, 0);
+    td_next_mask_.assign(rows, 0);
+    td_targets_.assign(rows, scalar_type(0));
+    td_rewards_.assign(static_cast<std::size_t>(p.batch_size), scalar_type(0));
+    td_done_.assign(static_cast<std::size_t>(p.batch_size), 0);
+  }
+
+  /// One action per slot (slots with mask 0 get 1, "straight", and are ignored). explore =
+  /// false is greedy and touches neither the random stream nor the counters.
+  actions_type act(const observation_type& s, bool explore = true) {
+    act_batch_.set_graph(0, s);
+    const q_matrix& q = online_.forward(act_batch_);
+    actions_type a = actions_type::Ones();
+    double q_sum = 0;
+    int present = 0;
+    for (int n = 0; n < num_nodes; ++n) {
+      if (s.mask(n) == 0) continue;
+      int best = 0;
+      for (int k = 1; k < num_actions; ++k) {
+        if (q(n, k) > q(n, best)) best = k;
+      }
+      a(n) = best;
+      q_sum += static_cast<double>(q(n, best));
+      ++present;
+    }
+    if (present > 0) {
+      q_sum_ += q_sum;
+      q_count_ += present;
+    }
+    if (explore) exploration_.apply(steps_, num_actions, s.mask, rng_, a);
+    return a;
+  }
+
+  /// Records one step; may run an update and a target sync (see the header comment).
+  void observe(const observation_type& s, const actions_type& a, double reward,
+               const observation_type& s_next, const StepResult& result) {
+    replay_.push(s, a, reward, s_next, result.done, result.truncated);
+    ++steps_;
+    ++episode_steps_;
+    episode_reward_ += reward;
+    if (replay_.size() >= params_.replay_start_size && steps_ % params_.update_interval == 0) {
+      update();
+    }
+    if (steps_ % params_.target_update_interval == 0) sync_target();
+  }
+
+  /// One gradient step on a batch sampled from the replay; returns its loss.
+  double update() {
+    const int b = static_cast<int>(params_.batch_size);
+    const Eigen::Index rows = static_cast<Eigen::Index>(b) * num_nodes;
+    replay_.sample(rng_, sample_);
+    for (int i = 0; i < b; ++i) {
+      batch_s_.set_graph(i, sample_.states[i]);
+      batch_next_.set_graph(i, sample_.next_states[i]);
+      for (int n = 0; n < num_nodes; ++n) {
+        const auto r = static_cast<std::size_t>(i * num_nodes + n);
+        td_actions_[r] = sample_.actions[i](n);
+        td_mask_[r] = sample_.states[i].mask(n);
+        td_next_mask_[r] = sample_.next_states[i].mask(n);
+      }
+      td_rewards_[i] = sample_.rewards[i];
+      td_done_[i] = sample_.done[i];
+    }
+    TdBatch<scalar_type> td;
+    td.graphs = b;
+    td.nodes = num_nodes;
+    td.actions = td_actions_;
+    td.rewards = td_rewards_;
+    td.done = td_done_;
+    td.mask = td_mask_;
+    td.next_mask = td_next_mask_;
+    td.gamma = static_cast<scalar_type>(params_.gamma);
+
+    // Q(s') of the online network first: the forward on s below overwrites its output, and
+    // backward() needs that forward on s to be the last one.
+    const q_matrix& q_next_target = target_.forward(batch_next_);
+    if constexpr (Target::uses_online_next) {
+      const q_matrix& q_next_online = online_.forward(batch_next_);
+      compute_targets<Target>(q_next_target.topRows(rows), q_next_online.topRows(rows), td,
+                              std::span<scalar_type>(td_targets_));
+    } else {
+      compute_targets<Target>(q_next_target.topRows(rows), q_next_target.topRows(rows), td,
+                              std::span<scalar_type>(td_targets_));
+    }
+    const q_matrix& q = online_.forward(batch_s_);
+    const scalar_type loss = td_loss(loss_, q.topRows(rows), std::span<const scalar_type>(td_targets_),
+                                     td, dq_.topRows(rows));
+    online_.backward(dq_);
+    adam_.step(online_.parameters(), online_.gradients());
+    ++updates_;
+    ++episode_updates_;
+    loss_sum_ += static_cast<double>(loss);
+    return static_cast<double>(loss);
+  }
+
+  /// θ' ← τθ + (1 − τ)θ' (a plain copy for τ = 1).
+  void sync_target() {
+    auto src = online_.parameters();
+    auto dst = target_.parameters();
+    const auto tau = static_cast<scalar_type>(params_.target_update_tau);
+    if (params_.target_update_tau >= 1.0) {
+      std::copy(src.begin(), src.end(), dst.begin());
+      return;
+    }
+    for (std::size_t i = 0; i < dst.size(); ++i) dst[i] = tau * src[i] + (scalar_type(1) - tau) * dst[i];
+  }
+
+  /// Statistics since the last call (or construction), then starts a new accumulation.
+  EpisodeStats take_episode_stats() {
+    EpisodeStats s;
+    s.steps = episode_steps_;
+    s.updates = episode_updates_;
+    s.total_reward = episode_reward_;
+    if (episode_updates_ > 0) s.mean_loss = loss_sum_ / static_cast<double>(episode_updates_);
+    if (q_count_ > 0) s.average_q = q_sum_ / static_cast<double>(q_count_);
+    episode_steps_ = episode_updates_ = q_count_ = 0;
+    episode_reward_ = loss_sum_ = q_sum_ = 0;
+    return s;
+  }
+
+  /// Q of the online network for one graph: rows 0..N−1 (0 for masked slots).
+  const q_matrix& q_values(const observation_type& s) {
+    act_batch_.set_graph(0, s);
+    return online_.forward(act_batch_);
+  }
+
+  /// ε that an exploring act() would use now (1 during the random phase).
+  double epsilon() const { return exploration_.epsilon(steps_); }
+  std::int64_t steps() const { return steps_; }
+  std::int64_t updates() const { return updates_; }
+  const AgentParameters& parameters() const { return params_; }
+  Network& network() { return online_; }
+  target_network_type& target_network() { return target_; }
+  const replay_type& replay() const { return replay_; }
+  std::string shape_signature() const { return online_.shape_signature(); }
+
+  // ---- checkpoints -------------------------------------------------------------------
+  /// Adds this agent's sections ("agent", "online", "target", "adam", "rng", "replay" when
+  /// with_replay) to a checkpoint whose signature is shape_signature().
+  void write_checkpoint(io::CheckpointWriter& w, bool with_replay) const {
+    auto& meta = w.section("agent");
+    meta.put_string(Target::name);
+    meta.put<std::uint32_t>(sizeof(scalar_type));
+    meta.put<std::int64_t>(steps_);
+    meta.put<std::int64_t>(updates_);
+    meta.put<std::int64_t>(episode_steps_);
+    meta.put<std::int64_t>(episode_updates_);
+    meta.put<std::int64_t>(q_count_);
+    meta.put<double>(episode_reward_);
+    meta.put<double>(loss_sum_);
+    meta.put<double>(q_sum_);
+    meta.put<std::int64_t>(static_cast<std::int64_t>(adam_.step_count()));
+    w.section("online").put_span(std::span<const scalar_type>(online_.parameters()));
+    w.section("target").put_span(std::span<const scalar_type>(target_.parameters()));
+    w.section("adam").put_span(std::span<const scalar_type>(adam_.state()));
+    w.section("rng").put(rng_);
+    if (with_replay) replay_.write(w.section("replay"));
+  }
+
+  /// Restores the state written by write_checkpoint. Checks the network shape first (the
+  /// error names the differing shape); on any error the agent is left as it was, except
+  /// that a damaged replay section leaves the replay empty.
+  void read_checkpoint(const io::CheckpointReader& r) {
+    r.require_shape(shape_signature());
+    auto meta = r.section("agent");
+    const auto rule = meta.get_string("target rule", 64);
+    if (rule != Target::name) {
+      throw io::CheckpointError(r.what() + ": written by an agent with the " + rule +
+                                " target rule, this agent uses " + Target::name);
+    }
+    const auto scalar_size = meta.get<std::uint32_t>("scalar size");
+    if (scalar_size != sizeof(scalar_type)) {
+      throw io::CheckpointError(r.what() + ": scalars of " + std::to_string(scalar_size) +
+                                " bytes, this network uses " + std::to_string(sizeof(scalar_type)));
+    }
+    const auto steps = meta.get<std::int64_t>("steps");
+    const auto updates = meta.get<std::int64_t>("updates");
+    const auto episode_steps = meta.get<std::int64_t>("episode steps");
+    const auto episode_updates = meta.get<std::int64_t>("episode updates");
+    const auto q_count = meta.get<std::int64_t>("q count");
+    const auto episode_reward = meta.get<double>("episode reward");
+    const auto loss_sum = meta.get<double>("loss sum");
+    const auto q_sum = meta.get<double>("q sum");
+    const auto adam_steps = meta.get<std::int64_t>("adam steps");
+    if (steps < 0 || updates < 0 || adam_steps < 0 || episode_steps < 0 || episode_updates < 0 ||
+        q_count < 0) {
+      throw io::CheckpointError(r.what() + ": negative counters (steps " + std::to_string(steps) +
+                                ", updates " + std::to_string(updates) + ")");
+    }
+    std::vector<scalar_type> online(online_.parameters().size());
+    std::vector<scalar_type> target(target_.parameters().size());
+    std::vector<scalar_type> adam(adam_.state().size());
+    r.read_exact("online", std::span<scalar_type>(online));
+    r.read_exact("target", std::span<scalar_type>(target));
+    r.read_exact("adam", std::span<scalar_type>(adam));
+    Rng rng;
+    r.read_exact("rng", std::span<Rng>(&rng, 1));
+    if (r.has("replay")) {
+      auto rr = r.section("replay");
+      replay_.read(rr);
+    }
+    std::copy(online.begin(), online.end(), online_.parameters().begin());
+    std::copy(target.begin(), target.end(), target_.parameters().begin());
+    std::copy(adam.begin(), adam.end(), adam_.state().begin());
+    adam_.set_step_count(adam_steps);
+    rng_ = rng;
+    steps_ = steps;
+    updates_ = updates;
+    episode_steps_ = episode_steps;
+    episode_updates_ = episode_updates;
+    q_count_ = q_count;
+    episode_reward_ = episode_reward;
+    loss_sum_ = loss_sum;
+    q_sum_ = q_sum;
+  }
+
+  /// Writes a checkpoint file atomically (temp file + rename).
+  void save(const std::filesystem::path& path, bool with_replay = false) const {
+    io::CheckpointWriter w(shape_signature());
+    write_checkpoint(w, with_replay);
+    w.save(path);
+  }
+  void load(const std::filesystem::path& path) {
+    read_checkpoint(io::CheckpointReader::from_file(path));
+  }
+
+ private:
+  static_assert(std::is_trivially_copyable_v<Rng>,
+                "Agent: the random stream is checkpointed as its bytes");
+
+  static const AgentParameters& validated(const AgentParameters& p) {
+    auto fail = [](const std::string& what) {
+      throw std::invalid_argument("AgentParameters: " + what);
+    };
+    if (p.batch_size < 1 || p.batch_size > (1 << 20)) {
+      fail("batch_size " + std::to_string(p.batch_size) + ", expected 1..2^20");
+    }
+    if (!(p.gamma >= 0.0 && p.gamma <= 1.0)) fail("gamma " + std::to_string(p.gamma) + ", expected [0, 1]");
+    if (p.update_interval < 1) {
+      fail("update_interval " + std::to_string(p.update_interval) + ", expected ≥ 1");
+    }
+    if (p.target_update_interval < 1) {
+      fail("target_update_interval " + std::to_string(p.target_update_interval) + ", expected ≥ 1");
+    }
+    if (!(p.target_update_tau > 0.0 && p.target_update_tau <= 1.0)) {
+      fail("target_update_tau " + std::to_string(p.target_update_tau) + ", expected (0, 1]");
+    }
+    if (p.replay_start_size < 1) {
+      fail("replay_start_size " + std::to_string(p.replay_start_size) + ", expected ≥ 1");
+    }
+    if (p.replay_capacity < 2) {
+      fail("replay_capacity " + std::to_string(p.replay_capacity) + ", expected ≥ 2");
+    }
+    return p;
+  }
+  static AdamOptions adam_options(const AgentParameters& p) {
+    AdamOptions o;
+    o.lr = p.learning_rate;
+    o.beta1 = p.adam_beta1;
+    o.beta2 = p.adam_beta2;
+    o.eps = p.adam_epsilon;
+    return o;
+  }
+
+  AgentParameters params_;
+  Network online_;
+  target_network_type target_;
+  Adam<scalar_type> adam_;
+  Loss loss_;
+  Exploration exploration_;
+  replay_type replay_;
+  Rng rng_;
+  typename Network::batch_type act_batch_, batch_s_, batch_next_;
+  ReplaySample<num_nodes, num_features, scalar_type> sample_;
+  q_matrix dq_;
+  std::vector<std::int32_t> td_actions_;
+  std::vector<std::uint8_t> td_mask_, td_next_mask_, td_done_;
+  std::vector<scalar_type> td_targets_, td_rewards_;
+
+  std::int64_t steps_ = 0;
+  std::int64_t updates_ = 0;
+  std::int64_t episode_steps_ = 0;
+  std::int64_t episode_updates_ = 0;
+  std::int64_t q_count_ = 0;
+  double episode_reward_ = 0;
+  double loss_sum_ = 0;
+  double q_sum_ = 0;
+};
+
+}  // namespace grl

@@ -1,0 +1,310 @@
+// The agent: determinism, schedule, heads and masking seen through the agent, checkpoints
+// (round trip, another network, another target rule, damaged files) and parameter checks.
+
+#include "agent_test_util.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+using namespace grl_test;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Everything a run produces that must be bit-identical between two runs with one seed.
+struct Trace {
+  std::vector<std::int32_t> actions;
+  std::vector<double> losses;
+  std::vector<float> parameters;
+  bool operator==(const Trace&) const = default;
+};
+
+template <class Agent>
+Trace run(std::uint64_t seed, int steps) {
+  grl::AgentParameters p = fast_parameters(seed);
+  p.random_steps = 50;
+  p.replay_start_size = 50;
+  p.update_interval = 2;
+  Agent agent(p);
+  Env env;
+  Trace t;
+  std::uint64_t episode = 1;
+  auto s = env.reset(episode);
+  while (agent.steps() < steps) {
+    const auto a = agent.act(s);
+    for (int n = 0; n < N; ++n) t.actions.push_back(a(n));
+    const auto r = env.step(a);
+    const auto updates = agent.updates();
+    agent.observe(s, a, r.reward, env.observation(), r);
+    if (agent.updates() > updates) {
+      const auto stats = agent.take_episode_stats();
+      t.losses.push_back(stats.mean_loss);
+    }
+    s = (r.done || r.truncated) ? env.reset(++episode) : env.observation();
+  }
+  const auto params = agent.network().parameters();
+  t.parameters.assign(params.begin(), params.end());
+  return t;
+}
+
+fs::path temp_file(const std::string& name) { return fs::temp_directory_path() / name; }
+
+/// Hyper-parameters are not part of a checkpoint (they are the run's configuration), so a
+/// loader is built with the same ones; only the seed differs.
+grl::AgentParameters short_warmup(std::uint64_t seed) {
+  grl::AgentParameters p = fast_parameters(seed);
+  p.random_steps = 40;
+  p.replay_start_size = 40;
+  return p;
+}
+
+template <class Agent>
+Agent trained(std::uint64_t seed, int steps) {
+  Agent agent(short_warmup(seed));
+  Env env;
+  std::uint64_t e = 100;
+  while (agent.steps() < steps) run_episode(agent, env, e++, true);
+  return agent;
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("the same seed gives bit-identical actions, losses and weights", Agent,
+                   SmallDQN, SmallDoubleDQN, SmallDuelingDQN, SmallD3QN) {
+  const Trace a = run<Agent>(5, 400);
+  const Trace b = run<Agent>(5, 400);
+  REQUIRE(a.losses.size() > 100);
+  CHECK(a == b);
+  const Trace c = run<Agent>(6, 400);
+  CHECK_FALSE(a.parameters == c.parameters);
+}
+
+TEST_CASE("the schedule: random phase, first update at replay_start_size, every k steps") {
+  grl::AgentParameters p = fast_parameters(2);
+  p.random_steps = 30;
+  p.replay_start_size = 25;
+  p.update_interval = 4;
+  p.epsilon_start = 0.5;
+  p.epsilon_end = 0.1;
+  p.epsilon_decay_steps = 40;
+  SmallDQN agent(p);
+  Env env;
+  auto s = env.reset(1);
+  std::int64_t expected_updates = 0;
+  for (int t = 1; t <= 100; ++t) {
+    CHECK(agent.epsilon() == doctest::Approx(t - 1 < 30 ? 1.0 : std::max(0.1, 0.5 - 0.01 * (t - 31))));
+    const auto a = agent.act(s);
+    const auto r = env.step(a);
+    agent.observe(s, a, r.reward, env.observation(), r);
+    // Transitions in the replay = t; updates at steps that are multiples of 4 once ≥ 25.
+    if (t >= 25 && t % 4 == 0) ++expected_updates;
+    CHECK(agent.updates() == expected_updates);
+    s = (r.done || r.truncated) ? env.reset(t + 1) : env.observation();
+  }
+  CHECK(agent.steps() == 100);
+}
+
+TEST_CASE("greedy act does not touch the random stream or the counters") {
+  SmallD3QN a(fast_parameters(4)), b(fast_parameters(4));
+  Env env;
+  const auto s = env.reset(3);
+  for (int i = 0; i < 10; ++i) CHECK((a.act(s, false) == b.act(s, false)).all());
+  a.act(s, false);
+  // a did one more greedy act: the exploring actions still agree.
+  for (int i = 0; i < 10; ++i) CHECK((a.act(s) == b.act(s)).all());
+  CHECK(a.steps() == 0);
+}
+
+TEST_CASE_TEMPLATE("head shapes, dueling aggregation and output masking, seen through the agent",
+                   Agent, SmallDQN, SmallDuelingDQN) {
+  Agent agent(fast_parameters(1));
+  constexpr bool dueling = std::is_same_v<typename Agent::network_type::head_type, grl::DuelingHead<3>>;
+  // The head is last in the flat parameters: W (32 x outputs) row-major, then b (outputs);
+  // plain: outputs = 3 (Q), dueling: 1 + 3 (V, then the advantages).
+  constexpr int outputs = dueling ? 4 : 3;
+  auto params = agent.network().parameters();
+  auto head = params.last(32 * outputs + outputs);
+  std::fill(head.begin(), head.end(), 0.0f);  // W = 0: the head ignores its input
+  const std::array<float, 4> bias{2.0f, 1.0f, 4.0f, -2.0f};
+  std::copy(bias.begin(), bias.begin() + outputs, head.end() - outputs);
+  Env env;
+  const auto s = env.reset(9);
+  const auto& q = agent.q_values(s);
+  CHECK(q.cols() == 3);
+  for (int n = 0; n < N; ++n) {
+    if (s.mask(n) == 0) {
+      CHECK(q.row(n).isZero());  // HVs and empty slots: masked
+      continue;
+    }
+    if (dueling) {
+      // Q = V + A − mean(A) with V = 2, A = (1, 4, −2), mean 1.
+      CHECK(q(n, 0) == doctest::Approx(2.0));
+      CHECK(q(n, 1) == doctest::Approx(5.0));
+      CHECK(q(n, 2) == doctest::Approx(-1.0));
+    } else {
+      CHECK(q(n, 0) == doctest::Approx(2.0));
+      CHECK(q(n, 1) == doctest::Approx(1.0));
+      CHECK(q(n, 2) == doctest::Approx(4.0));
+    }
+  }
+  const auto a = agent.act(s, false);
+  for (int n = 0; n < N; ++n) CHECK(a(n) == (s.mask(n) ? (dueling ? 1 : 2) : 1));
+  const auto stats = agent.take_episode_stats();
+  CHECK(stats.average_q == doctest::Approx(dueling ? 5.0 : 4.0));
+  CHECK(std::isnan(stats.mean_loss));
+}
+
+TEST_CASE("episode statistics: mean loss of the updates, average Q, steps and reward") {
+  SmallDoubleDQN agent(fast_parameters(2));
+  Env env;
+  std::uint64_t e = 1;
+  while (agent.steps() < 400) run_episode(agent, env, e++, true);
+  agent.take_episode_stats();
+  const double ret = run_episode(agent, env, 777, true);
+  const auto stats = agent.take_episode_stats();
+  CHECK(stats.total_reward == doctest::Approx(ret));
+  CHECK(stats.steps == env.steps());
+  CHECK(stats.updates == stats.steps);  // update_interval 1
+  CHECK(std::isfinite(stats.mean_loss));
+  CHECK(stats.mean_loss >= 0.0);
+  CHECK(std::isfinite(stats.average_q));
+  const auto empty = agent.take_episode_stats();
+  CHECK(empty.steps == 0);
+  CHECK(std::isnan(empty.average_q));
+}
+
+TEST_CASE_TEMPLATE("save and load: identical Q, weights and continued training", Agent, SmallDQN,
+                   SmallD3QN) {
+  Agent agent = trained<Agent>(11, 300);
+  const auto path = temp_file("grl_test_agent_roundtrip.ckpt");
+  agent.save(path, true);
+  Agent restored(short_warmup(99));  // other seed: everything must come from the file
+  restored.load(path);
+  Env env;
+  const auto s = env.reset(4242);
+  const auto q1 = agent.q_values(s).topRows(N).eval();
+  const auto q2 = restored.q_values(s).topRows(N).eval();
+  CHECK(q1 == q2);
+  CHECK(std::equal(agent.target_network().parameters().begin(), agent.target_network().parameters().end(),
+                   restored.target_network().parameters().begin()));
+  CHECK(restored.steps() == agent.steps());
+  CHECK(restored.updates() == agent.updates());
+  CHECK(restored.replay().size() == agent.replay().size());
+  // With replay, RNG and Adam state restored, training continues bit-identically.
+  for (int e = 0; e < 5; ++e) {
+    Env e1, e2;
+    CHECK(run_episode(agent, e1, 500 + e, true) == run_episode(restored, e2, 500 + e, true));
+  }
+  CHECK(agent.take_episode_stats().mean_loss == restored.take_episode_stats().mean_loss);
+  CHECK(std::equal(agent.network().parameters().begin(), agent.network().parameters().end(),
+                   restored.network().parameters().begin()));
+  // Without replay the file is much smaller and the replay of the loader stays as it was.
+  agent.save(path, false);
+  Agent fresh(fast_parameters(1));
+  fresh.load(path);
+  CHECK(fresh.replay().size() == 0);
+  CHECK(fresh.q_values(s).topRows(N).eval() == agent.q_values(s).topRows(N).eval());
+  fs::remove(path);
+}
+
+TEST_CASE("loading into another network or agent fails and names what differs") {
+  SmallDQN agent(fast_parameters(1));
+  const auto path = temp_file("grl_test_agent_mismatch.ckpt");
+  agent.save(path);
+  SUBCASE("another head") {
+    SmallDuelingDQN other(fast_parameters(1));
+    CHECK_THROWS_WITH_AS(other.load(path), doctest::Contains("differs"), grl::io::CheckpointError);
+  }
+  SUBCASE("another number of slots") {
+    grl::DQNAgent<10, 8, 3> other(fast_parameters(1));
+    CHECK_THROWS_WITH_AS(other.load(path), doctest::Contains("'N=8' in the file, 'N=10' in this network"),
+                         grl::io::CheckpointError);
+  }
+  SUBCASE("another target rule, same network") {
+    SmallDoubleDQN other(fast_parameters(1));
+    CHECK_THROWS_WITH_AS(other.load(path), doctest::Contains("plain target rule, this agent uses double"),
+                         grl::io::CheckpointError);
+  }
+  SUBCASE("the failed load leaves the agent unchanged") {
+    SmallDoubleDQN other(fast_parameters(1));
+    const std::vector<float> before(other.network().parameters().begin(), other.network().parameters().end());
+    CHECK_THROWS(other.load(path));
+    CHECK(std::equal(before.begin(), before.end(), other.network().parameters().begin()));
+  }
+  fs::remove(path);
+}
+
+TEST_CASE("damaged checkpoint files fail with a clear error") {
+  SmallD3QN agent = trained<SmallD3QN>(3, 120);
+  const auto path = temp_file("grl_test_agent_corrupt.ckpt");
+  agent.save(path, true);
+  std::vector<char> bytes(fs::file_size(path));
+  std::ifstream(path, std::ios::binary).read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  auto write = [&](const std::vector<char>& b) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc).write(b.data(), static_cast<std::streamsize>(b.size()));
+  };
+  SmallD3QN other(fast_parameters(1));
+  SUBCASE("truncated") {
+    write(std::vector<char>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(bytes.size() / 2)));
+    CHECK_THROWS_WITH_AS(other.load(path), doctest::Contains("truncated"), grl::io::CheckpointError);
+  }
+  SUBCASE("a flipped byte in the weights") {
+    auto b = bytes;
+    b[b.size() / 3] ^= 0x40;
+    write(b);
+    CHECK_THROWS_WITH_AS(other.load(path), doctest::Contains("checksum mismatch"), grl::io::CheckpointError);
+  }
+  SUBCASE("not a checkpoint") {
+    write(std::vector<char>(100, 'x'));
+    CHECK_THROWS_WITH_AS(other.load(path), doctest::Contains("bad magic"), grl::io::CheckpointError);
+  }
+  SUBCASE("another replay capacity") {
+    grl::AgentParameters p = fast_parameters(1);
+    p.replay_capacity = 100;
+    SmallD3QN small(p);
+    CHECK_THROWS_WITH_AS(small.load(path), doctest::Contains("replay capacity 5000"), grl::io::CheckpointError);
+  }
+  fs::remove(path);
+}
+
+TEST_CASE("invalid parameters are rejected with the field and value") {
+  auto with = [](auto change) {
+    grl::AgentParameters p = fast_parameters(1);
+    change(p);
+    return p;
+  };
+  CHECK_THROWS_WITH_AS(SmallDQN(with([](auto& p) { p.batch_size = 0; })), doctest::Contains("batch_size 0"),
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(SmallDQN(with([](auto& p) { p.gamma = 1.5; })), doctest::Contains("gamma 1.5"),
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(SmallDQN(with([](auto& p) { p.target_update_tau = 0; })),
+                       doctest::Contains("target_update_tau 0"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(SmallDQN(with([](auto& p) { p.update_interval = 0; })),
+                       doctest::Contains("update_interval 0"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(SmallDQN(with([](auto& p) { p.epsilon_start = 2; })),
+                       doctest::Contains("epsilon_start 2"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(SmallDQN(with([](auto& p) { p.learning_rate = -1; })), doctest::Contains("lr = -1"),
+                       std::invalid_argument);
+}
+
+TEST_CASE("the reference aliases: N = 40, F = 8, A = 3 and the four combinations") {
+  static_assert(grl::dqn::num_nodes == 40 && grl::dqn::num_features == 8 && grl::dqn::num_actions == 3);
+  static_assert(std::is_same_v<grl::double_dqn::target_rule, grl::DoubleTarget>);
+  static_assert(std::is_same_v<grl::dueling_dqn::network_type::head_type, grl::DuelingHead<3>>);
+  static_assert(std::is_same_v<grl::d3qn, grl::D3QN>);
+  static_assert(std::is_same_v<grl::D3QN::target_rule, grl::DoubleTarget> &&
+                std::is_same_v<grl::D3QN::network_type::head_type, grl::DuelingHead<3>>);
+  grl::AgentParameters p;
+  p.replay_capacity = 1000;
+  grl::d3qn agent(p);
+  grl::GraphObservation<40, 8> s;
+  s.mask(35) = 1;
+  s.adjacency(35, 35) = 1;
+  const auto a = agent.act(s);
+  CHECK(a(35) >= 0);
+  CHECK(a(35) < 3);
+  CHECK(agent.shape_signature().find("GraphQNetwork<N=40,F=8,A=3>") == 0);
+}
