@@ -25,8 +25,7 @@ if(GRL_HAVE_SUMO AND TARGET CLI11::CLI11 AND TARGET nlohmann_json::nlohmann_json
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE _grl_commit
       OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
   endif()
-  target_compile_definitions(grl-train PRIVATE GRL_GIT_COMMIT="${_grl_commit}"
-                             GRL_SUMO_VERSION="${SUMO_VERSION}")
+  target_compile_definitions(grl-train PRIVATE GRL_GIT_COMMIT="${_grl_commit}")
   if(GRL_INSTALL)
     install(TARGETS grl-train)
   endif()

@@ -9,6 +9,7 @@
 #include "run.hpp"
 
 #include <grl/io/binary.hpp>
+#include <grl/replay/replay_buffer.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -38,7 +39,7 @@ int main(int argc, char** argv) {
                "SUMO ramp scenario, as in the paper"};
   std::string algo, preset, config_file, out_dir = "grl-train-out", resume;
   std::uint64_t seed = 0;
-  std::int64_t episodes = 0, test_episodes = 0, checkpoint_every = 10;
+  std::int64_t episodes = 0, test_episodes = 0, checkpoint_every = 10, stop_after = 0;
   bool print_config = false, quiet = false, force = false;
   std::vector<std::string> algos(algo_names.begin(), algo_names.end());
   std::vector<std::string> presets(preset_names.begin(), preset_names.end());
@@ -57,6 +58,10 @@ int main(int argc, char** argv) {
                  "Write a checkpoint every N training episodes (and always at the end); 0: only at the end")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--stop-after", stop_after,
+                 "Stop after N training episodes of this process, leaving a checkpoint to --resume "
+                 "(for time-limited job slots)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--print-config", print_config, "Print the effective configuration as JSON and exit");
   app.add_flag("--quiet", quiet, "No progress output");
   app.add_flag("--force", force, "Start afresh in an --out that already holds a run");
@@ -72,6 +77,7 @@ int main(int argc, char** argv) {
   RunOptions opts;
   opts.out = out_dir;
   opts.checkpoint_every = checkpoint_every;
+  opts.stop_after = stop_after;
   opts.quiet = quiet;
   opts.force = force;
   opts.argv.assign(argv, argv + argc);
@@ -95,7 +101,11 @@ int main(int argc, char** argv) {
     }
     std::optional<json> file;
     if (!config_file.empty()) file = read_config_file(config_file);
-    cfg = make_config(file ? &*file : nullptr, flags, (opts.out / "sumo").string());
+    ConfigLimits limits;
+    // The replay's real entry size: what replay_capacity will cost when the buffer is full.
+    limits.bytes_per_transition =
+        grl::ReplayBuffer<Environment::num_nodes, Environment::num_features, float>::bytes_per_transition;
+    cfg = make_config(file ? &*file : nullptr, flags, (opts.out / "sumo").string(), limits);
   } catch (const ConfigError& e) {
     std::cerr << "grl-train: " << e.what() << "\n";
     return 2;

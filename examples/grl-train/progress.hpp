@@ -22,11 +22,12 @@ class Progress {
 
   Progress(Style style, std::int64_t total_episodes) : style_(style), total_(total_episodes) {}
 
-  /// After each episode. `done_episodes` counts train and test episodes of the whole run;
-  /// `seconds` is the wall time since this process started its first episode.
-  void episode(const char* phase, std::int64_t episode, std::int64_t done_episodes,
-               double reward, double epsilon, std::int64_t steps, double steps_per_second,
-               double seconds, std::int64_t episodes_this_process) {
+  /// After each episode: `episode` of `phase_total` in this phase; `done_episodes` counts
+  /// train and test episodes of the whole run; `seconds` is the wall time since this process
+  /// started the phase's first episode, `episodes_this_process` how many it ran since.
+  void episode(const char* phase, std::int64_t episode, std::int64_t phase_total,
+               std::int64_t done_episodes, double reward, double epsilon, std::int64_t steps,
+               double steps_per_second, double seconds, std::int64_t episodes_this_process) {
     if (style_ == Style::quiet) return;
     const std::int64_t left = total_ - done_episodes;
     const double eta = episodes_this_process > 0 ? seconds / static_cast<double>(episodes_this_process) *
@@ -34,11 +35,11 @@ class Progress {
                                                  : 0.0;
     if (style_ == Style::line) {
       std::printf("\r\033[K%s %lld/%lld  reward %.2f  eps %.3f  %.0f steps/s  ETA %s", phase,
-                  static_cast<long long>(episode), static_cast<long long>(total_), reward, epsilon,
+                  static_cast<long long>(episode), static_cast<long long>(phase_total), reward, epsilon,
                   steps_per_second, duration(eta).c_str());
     } else {
       std::printf("%s episode %lld/%lld reward %.4f epsilon %.3f steps %lld steps/s %.0f eta %s\n",
-                  phase, static_cast<long long>(episode), static_cast<long long>(total_), reward,
+                  phase, static_cast<long long>(episode), static_cast<long long>(phase_total), reward,
                   epsilon, static_cast<long long>(steps), steps_per_second, duration(eta).c_str());
     }
     std::fflush(stdout);

@@ -4,11 +4,17 @@
 
 #include "config.hpp"
 #include "episode_row.hpp"
+#include "agents.hpp"
+#include "progress.hpp"
 #include "run_files.hpp"
+#include "train_loop.hpp"
+
+#include <grl/sumo/ramp_env.hpp>
 
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace grl::train {
@@ -23,6 +29,7 @@ struct RunOptions {
   std::filesystem::path out = "grl-train-out";
   std::filesystem::path resume;  ///< empty: a new run
   std::int64_t checkpoint_every = 10;
+  std::int64_t stop_after = 0;  ///< > 0: stop (with a checkpoint) after this many training episodes
   bool quiet = false;
   bool force = false;
   std::vector<std::string> argv;
@@ -30,7 +37,8 @@ struct RunOptions {
 
 /// A new run: refuses to overwrite another run's results unless --force, then writes
 /// config.json and meta.json. Called only after the configuration was validated.
-inline void prepare_new_run(const TrainConfig& cfg, const RunOptions& opts) {
+inline void prepare_new_run(const TrainConfig& cfg, const RunOptions& opts, int num_av,
+                            const std::string& sumo_version) {
   namespace fs = std::filesystem;
   if (fs::exists(opts.out / "train.csv") && !opts.force)
     throw UsageError("'" + opts.out.string() + "' already holds a run (train.csv); use --resume " +
@@ -38,24 +46,36 @@ inline void prepare_new_run(const TrainConfig& cfg, const RunOptions& opts) {
   fs::create_directories(opts.out);
   fs::remove(opts.out / done_marker);
   write_json_atomic(opts.out / "config.json", to_json(cfg));
-  write_json_atomic(opts.out / "meta.json", make_meta(cfg, opts.argv));
+  write_json_atomic(opts.out / "meta.json", make_meta(cfg, opts.argv, sumo_version, num_av));
 }
 
-/// A resumed run: records the resume in meta.json.
-inline void prepare_resumed_run(const RunOptions& opts) {
+/// A resumed run: records the resume in meta.json; config.json gets the episode counts,
+/// which a resumed run may raise.
+inline void prepare_resumed_run(const TrainConfig& cfg, const RunOptions& opts) {
+  std::filesystem::remove(opts.out / done_marker);
+  write_json_atomic(opts.out / "config.json", to_json(cfg));
   const auto meta_path = opts.out / "meta.json";
   ordered_json meta = read_json_file(meta_path);
   meta["resumed_at"].push_back(utc_now());
   write_json_atomic(meta_path, meta);
 }
 
+/// The environment grl-train runs: the paper's ramp scenario (20 HVs, 20 AVs, 3 lanes).
+using Environment = sumo::RampEnvironment<sumo::PaperRampSizes>;
+
 /// The whole run; returns the exit status.
 inline int run(const TrainConfig& cfg, const RunOptions& opts) {
-  if (opts.resume.empty())
-    prepare_new_run(cfg, opts);
-  else
-    prepare_resumed_run(opts);
-  throw std::runtime_error("grl-train: the training loop is not built yet");
+  Progress progress(Progress::detect(opts.quiet), cfg.episodes + cfg.test_episodes);
+  return with_policy<Environment>(cfg.algo, [&]<class Policy>(std::type_identity<Policy>) {
+    TrainLoop<Environment, Policy> loop(cfg, opts.out, opts.checkpoint_every, opts.stop_after, progress);
+    if (opts.resume.empty()) {
+      prepare_new_run(cfg, opts, Environment::num_av, libsumo::Simulation::getVersion().second);
+    } else {
+      loop.resume_from(opts.resume);  // before any file is touched: a bad checkpoint writes nothing
+      prepare_resumed_run(cfg, opts);
+    }
+    return loop.run();
+  });
 }
 
 }  // namespace grl::train

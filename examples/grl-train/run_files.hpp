@@ -19,9 +19,6 @@
 #ifndef GRL_GIT_COMMIT
 #define GRL_GIT_COMMIT ""
 #endif
-#ifndef GRL_SUMO_VERSION
-#define GRL_SUMO_VERSION ""
-#endif
 
 namespace grl::train {
 
@@ -58,16 +55,19 @@ inline ordered_json read_json_file(const std::filesystem::path& path) {
 }
 
 /// meta.json for a new run. On resume the original is kept and the resume time appended.
-inline ordered_json make_meta(const TrainConfig& c, const std::vector<std::string>& argv) {
+/// `sumo_version` comes from the libsumo linked in; `num_av` is scripts/report's denominator
+/// of the own-ramp exit rate.
+inline ordered_json make_meta(const TrainConfig& c, const std::vector<std::string>& argv,
+                              const std::string& sumo_version, int num_av) {
   ordered_json m;
   m["grl_version"] = version_string;
   m["git_commit"] = std::string(GRL_GIT_COMMIT).empty() ? ordered_json(nullptr)
                                                         : ordered_json(GRL_GIT_COMMIT);
-  m["sumo_version"] = std::string(GRL_SUMO_VERSION).empty() ? ordered_json(nullptr)
-                                                            : ordered_json(GRL_SUMO_VERSION);
+  m["sumo_version"] = sumo_version.empty() ? ordered_json(nullptr) : ordered_json(sumo_version);
   m["algo"] = std::string(to_string(c.algo));
   m["preset"] = c.preset;
   m["seed"] = c.seed;
+  m["num_av"] = num_av;
   m["start_time"] = utc_now();
   m["command_line"] = argv;
   m["resumed_at"] = ordered_json::array();

@@ -1,0 +1,373 @@
+#pragma once
+// The experiment's loop for one policy type: training episodes (random phase, ε-greedy,
+// updates and target syncs happen inside the agent's act/observe), then greedy test
+// episodes with lane changes restricted for safety (rl_safe). The rule-based baseline runs
+// through the same code with its environment in rule_based mode.
+//
+// Checkpoints (`<out>/checkpoint.grl`): the agent's sections plus a "trainer" section (phase,
+// episodes done, timings, the configuration they belong to). Every --checkpoint-every
+// training episodes one is written with the replay, so that --resume continues exactly as
+// the uninterrupted run would have (same train.csv rows; SUMO is re-seeded per episode from
+// the run seed, the agent's random stream is in the checkpoint). The checkpoint after the
+// last training episode has no replay (testing does not learn): a run resumed in the test
+// phase re-runs all its test episodes, which are deterministic.
+
+#include "agents.hpp"
+#include "config.hpp"
+#include "episode_row.hpp"
+#include "progress.hpp"
+#include "run_files.hpp"
+
+#include <grl/io/checkpoint.hpp>
+#include <grl/io/metrics_log.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace grl::train {
+
+inline constexpr const char* checkpoint_name = "checkpoint.grl";
+inline constexpr std::uint32_t trainer_section_version = 1;
+
+/// Seconds spent per part of the run, summed over the episodes (the README's split).
+struct Timing {
+  double sumo = 0.0;     ///< env.reset + env.step: libsumo plus building the graph and reward
+  double act = 0.0;      ///< policy.act: forward pass and exploration
+  double observe = 0.0;  ///< policy.observe: replay push, updates, target syncs
+  double io = 0.0;       ///< checkpoints and logs
+  double episodes = 0.0; ///< wall time of all episodes (the four above plus the loop itself)
+};
+
+/// The loop's own state in a checkpoint (section "trainer").
+struct TrainerState {
+  std::string config_key;     ///< the effective configuration without the episode counts
+  std::uint8_t phase = 0;     ///< 0 training, 1 testing
+  std::int64_t train_done = 0;
+  Timing timing{};
+
+  void write(io::ByteWriter& w) const {
+    w.put<std::uint32_t>(trainer_section_version);
+    w.put_string(config_key);
+    w.put<std::uint8_t>(phase);
+    w.put<std::int64_t>(train_done);
+    for (double t : {timing.sumo, timing.act, timing.observe, timing.io, timing.episodes}) w.put<double>(t);
+  }
+
+  static TrainerState read(io::ByteReader r) {
+    const auto version = r.get<std::uint32_t>("trainer section version");
+    if (version != trainer_section_version)
+      throw io::CheckpointError(r.what() + ": trainer section version " + std::to_string(version) +
+                                ", this grl-train reads version " + std::to_string(trainer_section_version));
+    TrainerState s;
+    s.config_key = r.get_string("configuration", 1 << 20);
+    s.phase = r.get<std::uint8_t>("phase");
+    s.train_done = r.get<std::int64_t>("training episodes done");
+    for (double* t : {&s.timing.sumo, &s.timing.act, &s.timing.observe, &s.timing.io, &s.timing.episodes})
+      *t = r.get<double>("timing");
+    if (s.phase > 1 || s.train_done < 0)
+      throw io::CheckpointError(r.what() + ": phase " + std::to_string(s.phase) + ", episodes done " +
+                                std::to_string(s.train_done) + "; expected phase 0 or 1 and a count >= 0");
+    if (r.remaining() != 0)
+      throw io::CheckpointError(r.what() + ": " + std::to_string(r.remaining()) + " unexpected trailing bytes");
+    return s;
+  }
+};
+
+/// What identifies a run's configuration for resuming: everything but the episode counts
+/// (a resumed run may be given more episodes).
+inline std::string config_key(const TrainConfig& c) {
+  ordered_json j = to_json(c);
+  j.erase("episodes");
+  j.erase("test_episodes");
+  return j.dump();
+}
+
+/// "key 'a.b' is X in the checkpoint, Y in the configuration" for the first differing key
+/// of two config_key() texts.
+inline std::string first_difference(const std::string& in_checkpoint, const std::string& in_config) {
+  json a, b;
+  try {
+    a = json::parse(in_checkpoint);
+    b = json::parse(in_config);
+  } catch (const std::exception&) {
+    return "the checkpoint's configuration is unreadable";
+  }
+  const json patch = json::diff(a, b);
+  if (patch.empty()) return "they differ in formatting only";
+  const auto& op = patch.front();
+  std::string key = op.at("path").get<std::string>().substr(1);
+  for (auto& ch : key) ch = ch == '/' ? '.' : ch;
+  const json& before = a.contains(json::json_pointer(op.at("path").get<std::string>()))
+                           ? a.at(json::json_pointer(op.at("path").get<std::string>()))
+                           : json();
+  return "key '" + key + "' is " + before.dump() + " in the checkpoint, " +
+         (op.contains("value") ? op.at("value").dump() : std::string("absent")) + " in the configuration";
+}
+
+/// SUMO's seed for an episode: a function of the run seed, the phase and the episode number
+/// only, so a resumed run draws the same traffic (splitmix64 finaliser).
+inline std::uint64_t episode_seed(std::uint64_t run_seed, int phase, std::int64_t episode) {
+  std::uint64_t z = run_seed * 0x9e3779b97f4a7c15ULL + static_cast<std::uint64_t>(phase) * 0x632be59bd9b4e019ULL +
+                    static_cast<std::uint64_t>(episode);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+/// A non-finite loss or Q value: the run stops, the last good checkpoint stays.
+class NonFiniteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+namespace detail {
+// Set by SIGINT/SIGTERM: the loop finishes the episode, checkpoints and exits. The handler
+// then restores the default, so a second signal ends the process at once.
+inline volatile std::sig_atomic_t stop_signal = 0;
+extern "C" inline void on_stop_signal(int sig) {
+  stop_signal = sig;
+  std::signal(sig, SIG_DFL);
+}
+}  // namespace detail
+
+template <class Env, class Policy>
+class TrainLoop {
+ public:
+  using clock = std::chrono::steady_clock;
+  using observation_type = typename Env::observation_type;
+
+  TrainLoop(const TrainConfig& cfg, std::filesystem::path out, std::int64_t checkpoint_every,
+            std::int64_t stop_after, Progress& progress)
+      : cfg_(cfg), out_(std::move(out)), every_(checkpoint_every), stop_after_(stop_after),
+        progress_(progress), policy_(cfg.agent) {
+    state_.config_key = config_key(cfg_);
+  }
+
+  /// Restores policy and loop state from `path`; the checkpoint must belong to this config.
+  void resume_from(const std::filesystem::path& path) {
+    const auto reader = io::CheckpointReader::from_file(path);
+    if (!reader.has("trainer"))
+      throw io::CheckpointError(reader.what() + ": has no 'trainer' section (not written by grl-train)");
+    reader.require_shape(policy_.shape_signature());  // the most telling mismatch first
+    TrainerState s = TrainerState::read(reader.section("trainer"));
+    if (s.config_key != state_.config_key)
+      throw io::CheckpointError(reader.what() + ": belongs to another configuration than " +
+                                (out_ / "config.json").string() + ": " +
+                                first_difference(s.config_key, state_.config_key));
+    if (s.phase == 0 && s.train_done > cfg_.episodes)
+      throw io::CheckpointError(reader.what() + ": holds " + std::to_string(s.train_done) +
+                                " training episodes, more than --episodes " + std::to_string(cfg_.episodes));
+    if (s.phase == 1 && s.train_done != cfg_.episodes)
+      throw io::CheckpointError(reader.what() + ": training finished after " + std::to_string(s.train_done) +
+                                " episodes; a finished training cannot be extended to " +
+                                std::to_string(cfg_.episodes));
+    policy_.read_checkpoint(reader);
+    state_ = std::move(s);
+    resumed_ = true;
+    progress_.note("resuming " + path.string() + ": " + std::to_string(state_.train_done) +
+                   " training episodes done" + (state_.phase == 1 ? ", testing" : ""));
+  }
+
+  /// Runs what is left of the run; returns the exit status.
+  int run() {
+    detail::stop_signal = 0;
+    std::signal(SIGINT, detail::on_stop_signal);
+    std::signal(SIGTERM, detail::on_stop_signal);
+    const bool rule = cfg_.algo == Algo::rule;
+    if (state_.phase == 0) {
+      if (const int rc = train(rule ? sumo::ControlMode::rule_based : sumo::ControlMode::rl); rc >= 0) return rc;
+    }
+    if (const int rc = test(rule ? sumo::ControlMode::rule_based : sumo::ControlMode::rl_safe); rc >= 0) return rc;
+    finish();
+    return 0;
+  }
+
+  const Timing& timing() const { return state_.timing; }
+
+ private:
+  /// -1 when training completed, else the exit status (stopped by a signal or --stop-after).
+  int train(sumo::ControlMode mode) {
+    const auto t0 = clock::now();
+    const auto columns = episode_columns();
+    io::MetricsLog log = resumed_ ? io::MetricsLog(out_, "train", columns,
+                                                   io::Resume{static_cast<std::size_t>(state_.train_done)})
+                                  : io::MetricsLog(out_, "train", columns);
+    state_.timing.io += seconds(t0, clock::now());
+    std::optional<Env> env;
+    env.emplace(scenario(mode));
+    std::int64_t this_process = 0;
+    const auto start = clock::now();
+    while (state_.train_done < cfg_.episodes) {
+      const std::int64_t e = state_.train_done + 1;
+      const EpisodeRow row = episode(*env, e, episode_seed(cfg_.scenario.seed, 0, e), true);
+      const auto t_io = clock::now();
+      log.write(row.values());
+      state_.timing.io += seconds(t_io, clock::now());
+      ++this_process;
+      report("train", row, e, e, start, this_process);
+      check_finite(row);
+      state_.train_done = e;
+      const bool last = e == cfg_.episodes;
+      const bool stop = detail::stop_signal != 0 || (stop_after_ > 0 && this_process >= stop_after_);
+      if (!last && (stop || (every_ > 0 && e % every_ == 0))) checkpoint(true);
+      if (!last && stop) return stopped();
+    }
+    state_.phase = 1;
+    checkpoint(false);
+    return detail::stop_signal != 0 ? stopped() : -1;
+  }
+
+  int test(sumo::ControlMode mode) {
+    io::MetricsLog log(out_, "test", episode_columns());  // the test phase always runs whole
+    std::optional<Env> env;
+    env.emplace(scenario(mode));
+    const auto start = clock::now();
+    for (std::int64_t e = 1; e <= cfg_.test_episodes; ++e) {
+      const EpisodeRow row = episode(*env, e, episode_seed(cfg_.scenario.seed, 1, e), false);
+      const auto t_io = clock::now();
+      log.write(row.values());
+      state_.timing.io += seconds(t_io, clock::now());
+      report("test", row, e, cfg_.episodes + e, start, e);
+      if (detail::stop_signal != 0 && e < cfg_.test_episodes) return stopped();
+    }
+    return -1;
+  }
+
+  EpisodeRow episode(Env& env, std::int64_t number, std::uint64_t seed, bool learn) {
+    auto& t = state_.timing;
+    const auto t_start = clock::now();
+    observation_type s = env.reset(seed);
+    auto t_prev = clock::now();
+    t.sumo += seconds(t_start, t_prev);
+    EpisodeRow row;
+    row.episode = number;
+    for (;;) {
+      const auto a = policy_.act(s, learn);
+      const auto t_act = clock::now();
+      const StepResult r = env.step(a);
+      const auto t_env = clock::now();
+      const auto& terms = env.reward_terms();
+      row.reward += r.reward;
+      row.reward_intention += terms.intention;
+      row.reward_speed += terms.average_speed;
+      row.penalty_lane_change += terms.lane_change;
+      row.penalty_collision += terms.collision;
+      t.act += seconds(t_prev, t_act);
+      t.sumo += seconds(t_act, t_env);
+      t_prev = t_env;
+      if (learn) {
+        policy_.observe(s, a, r.reward, env.observation(), r);
+        t_prev = clock::now();
+        t.observe += seconds(t_env, t_prev);
+      }
+      if (r.done || r.truncated) break;
+      s = env.observation();
+    }
+    const EpisodeStats stats = policy_.take_episode_stats();
+    const auto& m = env.metrics();
+    row.steps = m.steps;
+    row.own_ramp_exits = m.own_ramp_exits;
+    row.wrong_exits = m.wrong_exits();
+    row.collisions = m.collisions;
+    row.loss = stats.mean_loss;
+    row.average_q = stats.average_q;
+    row.epsilon = learn ? policy_.epsilon() : 0.0;
+    row.wall_seconds = seconds(t_start, clock::now());
+    t.episodes += row.wall_seconds;
+    last_updates_ = stats.updates;
+    return row;
+  }
+
+  /// A loss or Q value that is not finite ends the run before its checkpoint is written.
+  void check_finite(const EpisodeRow& row) const {
+    const char* what = nullptr;
+    double value = 0.0;
+    if (last_updates_ > 0 && !std::isfinite(row.loss)) {
+      what = "the mean loss";
+      value = row.loss;
+    } else if (std::isinf(row.average_q)) {
+      what = "the average Q value";
+      value = row.average_q;
+    }
+    if (!what) return;
+    throw NonFiniteError("training episode " + std::to_string(row.episode) + " (its " +
+                         std::to_string(row.steps) + " agent steps, " + std::to_string(last_updates_) +
+                         " updates): " + what + " is " + std::to_string(value) +
+                         "; stopped, the last good checkpoint is " + (out_ / checkpoint_name).string());
+  }
+
+  void checkpoint(bool with_replay) {
+    const auto t0 = clock::now();
+    io::CheckpointWriter w(policy_.shape_signature());
+    policy_.write_checkpoint(w, with_replay);
+    state_.timing.io += seconds(t0, clock::now());  // counted before it is stored
+    state_.write(w.section("trainer"));
+    w.save(out_ / checkpoint_name);
+  }
+
+  int stopped() {
+    const int sig = detail::stop_signal;
+    progress_.note(sig ? "stopped by signal " + std::to_string(sig) + "; resume with --resume " +
+                             (out_ / checkpoint_name).string()
+                       : "stopped after " + std::to_string(stop_after_) + " episodes (--stop-after); resume with --resume " +
+                             (out_ / checkpoint_name).string());
+    return sig ? 128 + sig : 0;
+  }
+
+  void finish() {
+    const auto& t = state_.timing;
+    ordered_json done;
+    done["finished_at"] = utc_now();
+    done["train_episodes"] = cfg_.episodes;
+    done["test_episodes"] = cfg_.test_episodes;
+    done["seconds"] = {{"episodes", t.episodes}, {"sumo", t.sumo}, {"act", t.act},
+                       {"observe_update", t.observe}, {"io", t.io}};
+    write_json_atomic(out_ / done_marker, done);
+    progress_.finish();
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "done: %.1f s in episodes (SUMO + graph %.1f s, act %.1f s, replay + updates %.1f s), "
+                  "I/O %.1f s",
+                  t.episodes, t.sumo, t.act, t.observe, t.io);
+    progress_.note(buf);
+  }
+
+  void report(const char* phase, const EpisodeRow& row, std::int64_t e, std::int64_t done_total,
+              clock::time_point start, std::int64_t this_process) {
+    const double elapsed = seconds(start, clock::now());
+    steps_this_phase_ = (this_process == 1 ? 0 : steps_this_phase_) + row.steps;
+    progress_.episode(phase, e, phase[1] == 'r' ? cfg_.episodes : cfg_.test_episodes, done_total,
+                      row.reward, row.epsilon, row.steps,
+                      elapsed > 0 ? static_cast<double>(steps_this_phase_) / elapsed : 0.0, elapsed,
+                      this_process);
+  }
+
+  sumo::RampScenarioConfig scenario(sumo::ControlMode mode) const {
+    sumo::RampScenarioConfig s = cfg_.scenario;
+    s.mode = mode;
+    return s;
+  }
+
+  static double seconds(clock::time_point a, clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  }
+
+  const TrainConfig& cfg_;
+  std::filesystem::path out_;
+  std::int64_t every_;
+  std::int64_t stop_after_;
+  Progress& progress_;
+  Policy policy_;
+  TrainerState state_;
+  bool resumed_ = false;
+  std::int64_t last_updates_ = 0;
+  std::int64_t steps_this_phase_ = 0;
+};
+
+}  // namespace grl::train
