@@ -280,3 +280,28 @@ TEST_CASE("invalid construction and actions are rejected with the value") {
   CHECK_THROWS_WITH_AS(buf.push(s, a, 0.0, s, false, false), doctest::Contains("action 300"),
                        std::invalid_argument);
 }
+
+TEST_CASE("bit-packing when N*N is not a multiple of 8 (the scalar tail)") {
+  using Small = grl::GraphObservation<5, 2, float>;
+  grl::ReplayBuffer<5, 2, float> buf(64);
+  grl::Rng rng(12);
+  std::vector<Small> states(9);
+  for (auto& s : states) {
+    for (int k = 0; k < 25; ++k) s.adjacency.data()[k] = static_cast<std::uint8_t>(rng.below(2));
+    for (int n = 0; n < 5; ++n) s.mask(n) = static_cast<std::uint8_t>(rng.below(2));
+    s.features.setRandom();
+  }
+  for (int t = 0; t < 8; ++t) {
+    buf.push(states[t], grl::ActionVector<5>::Zero(), 0.0, states[t + 1], false, false);
+  }
+  for (int t = 0; t < 8; ++t) {
+    Small s, next;
+    grl::ActionVector<5> a;
+    float r;
+    std::uint8_t done;
+    buf.load(t, s, next, a, r, done);
+    CHECK(s == states[t]);
+    CHECK(next == states[t + 1]);
+  }
+  CHECK(buf.stored_states() == 9);
+}

@@ -263,19 +263,48 @@ class ReplayBuffer {
     if (stored_ < capacity_) ++stored_;
   }
 
+  // Bits are packed eight bytes at a time (SWAR): bit k of the stream is byte k of the
+  // source, words little-endian, so bit k sits in word k / 64 at position k % 64.
+  template <int count>
+  static void pack_bits(const std::uint8_t* src, std::array<std::uint64_t, (count + 63) / 64>& words) {
+    auto* out = reinterpret_cast<unsigned char*>(words.data());
+    std::memset(out, 0, words.size() * 8);
+    int k = 0;
+    for (; k + 8 <= count; k += 8) {
+      std::uint64_t x;
+      std::memcpy(&x, src + k, 8);
+      // 0x80 in every byte that is nonzero, then 0x01 ...
+      x = ((((x & 0x7f7f7f7f7f7f7f7fULL) + 0x7f7f7f7f7f7f7f7fULL) | x) & 0x8080808080808080ULL) >> 7;
+      // ... gathered into one byte: byte i → bit i (no two partial products collide).
+      out[k / 8] = static_cast<unsigned char>((x * 0x0102040810204080ULL) >> 56);
+    }
+    if constexpr (count % 8 != 0) {
+      for (; k < count; ++k) words[k >> 6] |= static_cast<std::uint64_t>(src[k] != 0) << (k & 63);
+    }
+  }
+  template <int count>
+  static void unpack_bits(const std::array<std::uint64_t, (count + 63) / 64>& words, std::uint8_t* dst) {
+    static constexpr auto spread = [] {
+      std::array<std::uint64_t, 256> t{};
+      for (unsigned v = 0; v < 256; ++v) {
+        for (unsigned i = 0; i < 8; ++i) t[v] |= static_cast<std::uint64_t>((v >> i) & 1U) << (8 * i);
+      }
+      return t;
+    }();
+    const auto* in = reinterpret_cast<const unsigned char*>(words.data());
+    int k = 0;
+    for (; k + 8 <= count; k += 8) std::memcpy(dst + k, &spread[in[k / 8]], 8);
+    if constexpr (count % 8 != 0) {
+      for (; k < count; ++k) dst[k] = static_cast<std::uint8_t>((words[k >> 6] >> (k & 63)) & 1U);
+    }
+  }
+
   static void pack(const observation_type& s, Entry& e) {
     for (int r = 0; r < N; ++r) {
       for (int c = 0; c < F; ++c) e.features[r * F + c] = static_cast<float>(s.features(r, c));
     }
-    e.adjacency.fill(0);
-    const std::uint8_t* adj = s.adjacency.data();
-    for (int k = 0; k < N * N; ++k) {
-      e.adjacency[k >> 6] |= static_cast<std::uint64_t>(adj[k] != 0) << (k & 63);
-    }
-    e.mask.fill(0);
-    for (int n = 0; n < N; ++n) {
-      e.mask[n >> 6] |= static_cast<std::uint64_t>(s.mask(n) != 0) << (n & 63);
-    }
+    pack_bits<N * N>(s.adjacency.data(), e.adjacency);
+    pack_bits<N>(s.mask.data(), e.mask);
     std::memset(e.actions.data(), 0, e.actions.size());
     e.reward = 0.0;
   }
@@ -284,34 +313,21 @@ class ReplayBuffer {
     for (int r = 0; r < N; ++r) {
       for (int c = 0; c < F; ++c) s.features(r, c) = static_cast<Scalar>(e.features[r * F + c]);
     }
-    std::uint8_t* adj = s.adjacency.data();
-    for (int k = 0; k < N * N; ++k) {
-      adj[k] = static_cast<std::uint8_t>((e.adjacency[k >> 6] >> (k & 63)) & 1U);
-    }
-    for (int n = 0; n < N; ++n) {
-      s.mask(n) = static_cast<std::uint8_t>((e.mask[n >> 6] >> (n & 63)) & 1U);
-    }
+    unpack_bits<N * N>(e.adjacency, s.adjacency.data());
+    unpack_bits<N>(e.mask, s.mask.data());
   }
 
   /// Is s the state stored in e (as packing would store it)?
-  static bool matches(const Entry& e, const observation_type& s) {
+  bool matches(const Entry& e, const observation_type& s) {
     for (int r = 0; r < N; ++r) {
       for (int c = 0; c < F; ++c) {
         if (e.features[r * F + c] != static_cast<float>(s.features(r, c))) return false;
       }
     }
-    for (int n = 0; n < N; ++n) {
-      if (((e.mask[n >> 6] >> (n & 63)) & 1U) != static_cast<std::uint64_t>(s.mask(n) != 0)) {
-        return false;
-      }
-    }
-    const std::uint8_t* adj = s.adjacency.data();
-    for (int k = 0; k < N * N; ++k) {
-      if (((e.adjacency[k >> 6] >> (k & 63)) & 1U) != static_cast<std::uint64_t>(adj[k] != 0)) {
-        return false;
-      }
-    }
-    return true;
+    pack_bits<N>(s.mask.data(), scratch_mask_);
+    if (scratch_mask_ != e.mask) return false;
+    pack_bits<N * N>(s.adjacency.data(), scratch_adjacency_);
+    return scratch_adjacency_ == e.adjacency;
   }
 
   std::int64_t capacity_;
@@ -321,6 +337,8 @@ class ReplayBuffer {
   std::int64_t transitions_ = 0;  ///< entries with has_next
   std::int64_t write_ = 0;        ///< ring position of the next state
   bool open_ = false;             ///< the newest state may be continued by the next push
+  std::array<std::uint64_t, adjacency_words> scratch_adjacency_{};
+  std::array<std::uint64_t, mask_words> scratch_mask_{};
 };
 
 }  // namespace grl
