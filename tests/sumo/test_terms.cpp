@@ -3,6 +3,7 @@
 
 #include <grl/sumo/observation_builder.hpp>
 #include <grl/sumo/reward.hpp>
+#include <grl/sumo/road_names.hpp>
 
 #include <doctest/doctest.h>
 
@@ -131,4 +132,25 @@ TEST_CASE("building tensors and the reward allocates nothing") {
   }
   CHECK(grl_test::allocations.load() - before == 0);
   CHECK(sink != 0.0);
+}
+
+TEST_CASE("lane IDs parse into road kind, index and lane without allocating") {
+  using detail::Road;
+  const long before = grl_test::allocations.load();
+  int lane = -7;
+  Road r = detail::classify_lane("highway_1_2", &lane);
+  CHECK(r.kind == Road::highway);
+  CHECK(r.index == 1);
+  CHECK(lane == 2);
+  r = detail::classify_lane(":highway_2_1_0", &lane);
+  CHECK(r.kind == Road::junction);
+  CHECK(r.index == 2);
+  r = detail::classify_lane("off_ramp_0_0", &lane);
+  CHECK(r.kind == Road::off_ramp);
+  CHECK(r.index == 0);
+  CHECK(grl_test::allocations.load() - before == 0);
+  for (const char* bad : {"", "highway_1", "highway__0", "ramp_0_0", "highway_1x_0", ":highway_1", "off_ramp_0_"}) {
+    CAPTURE(bad);
+    CHECK(detail::classify_lane(bad, &lane).kind == Road::unknown);
+  }
 }

@@ -11,6 +11,7 @@
 #include <grl/sumo/ramp_config.hpp>
 #include <grl/sumo/ramp_sizes.hpp>
 #include <grl/sumo/reward.hpp>
+#include <grl/sumo/road_names.hpp>
 #include <grl/sumo/scenario_files.hpp>
 #include <grl/sumo/session.hpp>
 #include <grl/sumo/slot_table.hpp>
@@ -38,38 +39,6 @@ inline constexpr int lca_unknown = 1 << 30;
 inline constexpr int lca_blocked = (1 << 9) | (1 << 10) | (1 << 11) | (1 << 12) | (1 << 14) | (1 << 28);
 /// Lane-change mode under RL: only TraCI requests move the AV, respecting safe gaps.
 inline constexpr int lane_change_mode_rl = 512;
-
-struct Road {
-  enum Kind : std::uint8_t { highway, junction, off_ramp, unknown } kind = unknown;
-  int index = -1;
-};
-
-/// Parses the decimal number at the start of `s`; -1 when there is none.
-inline int leading_number(std::string_view s, std::size_t* used) {
-  int v = 0;
-  std::size_t i = 0;
-  while (i < s.size() && s[i] >= '0' && s[i] <= '9' && i < 6) v = v * 10 + (s[i++] - '0');
-  *used = i;
-  return i == 0 ? -1 : v;
-}
-
-/// Classifies libsumo's road ID: "highway_k", ":highway_k_..." (inside junction highway_k),
-/// "off_ramp_r". No allocation.
-inline Road classify_road(std::string_view id) {
-  constexpr std::string_view hw = "highway_", ramp = "off_ramp_", junction = ":highway_";
-  std::size_t used = 0;
-  if (id.substr(0, hw.size()) == hw) {
-    const int k = leading_number(id.substr(hw.size()), &used);
-    if (k >= 0 && hw.size() + used == id.size()) return {Road::highway, k};
-  } else if (id.substr(0, ramp.size()) == ramp) {
-    const int r = leading_number(id.substr(ramp.size()), &used);
-    if (r >= 0 && ramp.size() + used == id.size()) return {Road::off_ramp, r};
-  } else if (id.substr(0, junction.size()) == junction) {
-    const int j = leading_number(id.substr(junction.size()), &used);
-    if (j >= 0 && junction.size() + used < id.size() && id[junction.size() + used] == '_') return {Road::junction, j};
-  }
-  return {};
-}
 
 }  // namespace detail
 
@@ -377,8 +346,9 @@ class RampEnvironment {
   void query(int slot) {
     const auto s = static_cast<std::size_t>(slot);
     const std::string& id = ids_[s];
-    const std::string road = libsumo::Vehicle::getRoadID(id);  // short IDs: no heap (SSO)
-    const detail::Road r = detail::classify_road(road);
+    const std::string lane_id = libsumo::Vehicle::getLaneID(id);  // short IDs: no heap (SSO)
+    int lane = -1;
+    const detail::Road r = detail::classify_lane(lane_id, &lane);
     if (r.kind == detail::Road::off_ramp && r.index < Sizes::num_ramps) {
       slots_.status[s] = SlotStatus::left;
       ++events_.exited;
@@ -388,11 +358,14 @@ class RampEnvironment {
     const bool on_edge = r.kind == detail::Road::highway && r.index < num_highway_edges;
     const bool in_junction = r.kind == detail::Road::junction && r.index >= 1 && r.index < num_highway_edges;
     if (!on_edge && !in_junction) {
-      throw std::runtime_error("vehicle '" + id + "' is on road '" + road + "', which is not part of the ramp scenario");
+      throw std::runtime_error("vehicle '" + id + "' is on lane '" + lane_id + "', which is not part of the ramp scenario");
     }
     const auto k = static_cast<std::size_t>(r.index);
     if (on_edge) {
-      const int lane = libsumo::Vehicle::getLaneIndex(id);
+      if (lane >= num_lanes) {
+        throw std::runtime_error("vehicle '" + id + "' is on lane '" + lane_id + "'; the highway has " +
+                                 std::to_string(num_lanes) + " lanes");
+      }
       slots_.x[s] = hw_offset_[k] + libsumo::Vehicle::getLanePosition(id);
       slots_.segment[s] = static_cast<std::int8_t>(r.index);
       if (have_lane_[s] && lane != slots_.lane[s]) {
