@@ -60,6 +60,21 @@ TEST_CASE("resize keeps contents and checks its bounds") {
   CHECK_THROWS_WITH_AS(Batch(0), doctest::Contains("max_graphs = 0"), std::invalid_argument);
 }
 
+TEST_CASE("a batch keeps only the forms of Â it was built for") {
+  grl::GraphBatch<3, 2, float> dense_only(1, grl::AdjacencyForms::dense);
+  dense_only.set_graph(0, small_observation(1));
+  CHECK(dense_only.forms() == grl::AdjacencyForms::dense);
+  CHECK(dense_only.adjacency().has_dense());
+  CHECK(!dense_only.adjacency().has_csr());
+  CHECK_THROWS_WITH_AS(dense_only.csr_adjacency(0), doctest::Contains("keeps no csr form"), std::logic_error);
+  grl::GraphBatch<3, 2, float> csr_only(1, grl::AdjacencyForms::csr);
+  csr_only.set_graph(0, small_observation(1));
+  CHECK(!csr_only.adjacency().has_dense());
+  CHECK(csr_only.csr_adjacency(0).nonzeros() == 4);
+  CHECK_THROWS_AS(csr_only.dense_adjacency(0), std::logic_error);
+  CHECK(grl::GraphBatch<3, 2, float>(1).forms() == grl::AdjacencyForms::both);
+}
+
 TEST_CASE("overwriting a graph replaces its edges entirely") {
   grl::GraphBatch<3, 2, float> batch(1);
   batch.set_graph(0, small_observation(1));

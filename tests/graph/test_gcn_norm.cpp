@@ -40,16 +40,16 @@ TEST_CASE("gcn_norm_dense on a hand-computed graph with an isolated node and an 
 
 TEST_CASE("gcn_norm_csr holds the same values as the dense form, columns ascending") {
   const auto a = example_adjacency();
-  float scratch[5], dense[25], val[25];
+  float scratch[5], dense[25], dense_again[25], val[25];
   int row_ptr[6], col[25];
   grl::gcn_norm_dense(a, scratch, dense);
-  const int nnz = grl::gcn_norm_csr(a, scratch, row_ptr, col, val);
+  const int nnz = grl::gcn_norm_csr(a, scratch, dense_again, row_ptr, col, val);
   CHECK(nnz == 8);  // 4 self-loops + 2 undirected edges
   const int expected_row_ptr[6] = {0, 2, 5, 7, 8, 8};
   for (int i = 0; i < 6; ++i) CHECK(row_ptr[i] == expected_row_ptr[i]);
   for (int i = 0; i < 5; ++i)
     for (int k = row_ptr[i]; k < row_ptr[i + 1]; ++k) {
-      CHECK(val[k] == dense[i * 5 + col[k]]);
+      CHECK(val[k] == dense[col[k] * 5 + i]);  // dense is column-major
       if (k > row_ptr[i]) CHECK(col[k] > col[k - 1]);
     }
 }
@@ -85,5 +85,5 @@ TEST_CASE("gcn_norm on a CSR pattern matches the dense normalisation") {
   grl::gcn_norm_dense(a, scratch, dense);
   for (int i = 0; i < 5; ++i)
     for (int k = norm.row_ptr()[i]; k < norm.row_ptr()[i + 1]; ++k)
-      CHECK(norm.values()[k] == doctest::Approx(dense[i * 5 + norm.col()[k]]).epsilon(1e-15));
+      CHECK(norm.values()[k] == doctest::Approx(dense[norm.col()[k] * 5 + i]).epsilon(1e-15));
 }

@@ -82,7 +82,7 @@ TEST_CASE_TEMPLATE("GraphConv backward uses the transpose of a non-symmetric Â"
         rows.push_back(i);
         cols.push_back(j);
         vals.push_back(rng.uniform(-1, 1));
-        dense[i * n + j] = vals.back();
+        dense[j * n + i] = vals.back();  // column-major
       }
   const auto csr = grl::CsrMatrix<double>::from_sorted_triplets(n, rows, cols, vals);
   auto adj = grl::AdjacencyView<double>::from_csr(csr);
@@ -90,6 +90,20 @@ TEST_CASE_TEMPLATE("GraphConv backward uses the transpose of a non-symmetric Â"
   adj.dense_stride = n * n;
   grl::test::check_layer_gradients<GraphConvLayer<3, 4, Identity, NoBias, Agg, double, Trainable>>(
       n, adj, 41);
+  // And both forms describe the same matrix: forward and backward agree.
+  using D = GraphConvLayer<3, 4, Identity, NoBias, DenseAggregation, double, Trainable>;
+  using S = GraphConvLayer<3, 4, Identity, NoBias, SparseAggregation, double, Trainable>;
+  D d(n);
+  S sp(n);
+  std::vector<double> p(D::parameter_count), gd(p.size()), gs(p.size());
+  D::init_parameters(p.data(), rng);
+  const auto x = grl::test::random_vector(n * 3, 5), dy = grl::test::random_vector(n * 4, 6);
+  const double* yd = d.forward(p.data(), x.data(), n, adj);
+  const double* ys = sp.forward(p.data(), x.data(), n, adj);
+  for (int k = 0; k < n * 4; ++k) CHECK(yd[k] == doctest::Approx(ys[k]).epsilon(1e-14));
+  const double* dxd = d.backward(p.data(), gd.data(), dy.data());
+  const double* dxs = sp.backward(p.data(), gs.data(), dy.data());
+  for (int k = 0; k < n * 3; ++k) CHECK(dxd[k] == doctest::Approx(dxs[k]).epsilon(1e-14));
 }
 
 namespace {

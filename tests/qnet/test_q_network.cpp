@@ -158,6 +158,22 @@ TEST_CASE("rows past a smaller batch are zero, and backward checks its rows") {
   CHECK_THROWS_WITH_AS(net.backward(short_dq), doctest::Contains("dq has 39 rows"), std::invalid_argument);
 }
 
+TEST_CASE("make_batch keeps the form the graph layer reads; a batch without it is rejected") {
+  static_assert(Plain::adjacency_forms == AdjacencyForms::dense);
+  Rng rng(13);
+  auto batch = Plain::make_batch(1);
+  const auto obs = test::random_observation<N, F, float>(rng, 0.3);
+  batch.set_graph(0, obs);
+  Plain net(1, 14);
+  const Plain::q_matrix q = net.forward(batch);
+  Plain::batch_type both(1);
+  both.set_graph(0, obs);
+  CHECK(net.forward(both) == q);
+  Plain::batch_type csr_only(1, AdjacencyForms::csr);
+  csr_only.set_graph(0, obs);
+  CHECK_THROWS_WITH_AS(net.forward(csr_only), doctest::Contains("no dense form"), std::invalid_argument);
+}
+
 TEST_CASE("same seed, same network") {
   Plain a(1, 3), b(1, 3), c(1, 4);
   CHECK(std::equal(a.parameters().begin(), a.parameters().end(), b.parameters().begin()));

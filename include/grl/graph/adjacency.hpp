@@ -14,7 +14,7 @@ template <class Scalar>
 struct AdjacencyView {
   int graphs = 0;
   int nodes = 0;
-  /// Dense Â of graph b at dense + b*dense_stride: nodes x nodes, row-major.
+  /// Dense Â of graph b at dense + b*dense_stride: nodes x nodes, column-major.
   const Scalar* dense = nullptr;
   std::ptrdiff_t dense_stride = 0;
   /// CSR Â of graph b: row_ptr + b*row_ptr_stride (nodes + 1 offsets into col/val, local
@@ -45,7 +45,7 @@ struct AdjacencyView {
     v.val = m.values().data();
     return v;
   }
-  /// A single graph given as a dense row-major n x n matrix.
+  /// A single graph given as a dense column-major n x n matrix.
   static AdjacencyView from_dense(int n, const Scalar* dense) {
     AdjacencyView v;
     v.graphs = 1;

@@ -15,6 +15,10 @@
 
 namespace grl {
 
+/// Which forms of Â a GraphBatch keeps. The CSR form costs about as much as the dense one
+/// to build; a network whose graph layers all aggregate densely needs only `dense`.
+enum class AdjacencyForms { dense, csr, both };
+
 /// Up to `max_graphs` graphs of N slots and F features. All storage is allocated by the
 /// constructor; resize and set_graph never allocate.
 ///
@@ -33,19 +37,28 @@ class GraphBatch {
   using const_features_map =
       Eigen::Map<const Eigen::Matrix<Scalar, Eigen::Dynamic, F, Eigen::RowMajor>>;
   using const_mask_map = Eigen::Map<const Eigen::Array<std::uint8_t, Eigen::Dynamic, 1>>;
-  using const_dense_map = Eigen::Map<const Eigen::Matrix<Scalar, N, N, Eigen::RowMajor>>;
+  using const_dense_map = Eigen::Map<const Eigen::Matrix<Scalar, N, N>>;
 
-  /// A batch of max_graphs empty graphs (size() == max_graphs).
-  explicit GraphBatch(int max_graphs) : max_(max_graphs), size_(max_graphs) {
+  /// A batch of max_graphs empty graphs (size() == max_graphs) keeping the given forms of Â.
+  explicit GraphBatch(int max_graphs, AdjacencyForms forms = AdjacencyForms::both)
+      : max_(max_graphs), size_(max_graphs),
+        dense_on_(forms != AdjacencyForms::csr), csr_on_(forms != AdjacencyForms::dense) {
     if (max_graphs < 1)
       throw std::invalid_argument("GraphBatch: max_graphs = " + std::to_string(max_graphs) +
                                   ", expected >= 1");
     features_.setZero(rows_of(max_), F);
     mask_.setZero(rows_of(max_));
+    // The dense block doubles as scratch for the CSR values, so it always exists.
     dense_.setZero(static_cast<Eigen::Index>(max_) * N * N);
-    csr_val_.setZero(static_cast<Eigen::Index>(max_) * N * N);
-    csr_col_.setZero(static_cast<Eigen::Index>(max_) * N * N);
-    csr_row_ptr_.setZero(static_cast<Eigen::Index>(max_) * (N + 1));
+    if (csr_on_) {
+      csr_val_.setZero(static_cast<Eigen::Index>(max_) * N * N);
+      csr_col_.setZero(static_cast<Eigen::Index>(max_) * N * N);
+      csr_row_ptr_.setZero(static_cast<Eigen::Index>(max_) * (N + 1));
+    }
+  }
+
+  AdjacencyForms forms() const {
+    return dense_on_ ? (csr_on_ ? AdjacencyForms::both : AdjacencyForms::dense) : AdjacencyForms::csr;
   }
 
   int max_graphs() const { return max_; }
@@ -67,8 +80,10 @@ class GraphBatch {
     features_.middleRows(static_cast<Eigen::Index>(i) * N, N) = obs.features;
     mask_.segment(static_cast<Eigen::Index>(i) * N, N) = obs.mask;
     Scalar inv_sqrt_deg[N];
-    gcn_norm_dense(obs.adjacency, inv_sqrt_deg, dense_.data() + dense_offset(i));
-    gcn_norm_csr(obs.adjacency, inv_sqrt_deg, csr_row_ptr_.data() + row_ptr_offset(i),
+    Scalar* dense = dense_.data() + dense_offset(i);
+    gcn_norm_dense(obs.adjacency, inv_sqrt_deg, dense);
+    if (csr_on_)
+      dense_to_csr(obs.adjacency, dense, csr_row_ptr_.data() + row_ptr_offset(i),
                  csr_col_.data() + dense_offset(i), csr_val_.data() + dense_offset(i));
   }
 
@@ -83,27 +98,31 @@ class GraphBatch {
   std::uint8_t mask(int row) const { return mask_[row]; }
   const std::uint8_t* mask_data() const { return mask_.data(); }
 
-  /// Dense Â of graph i (N x N).
+  /// Dense Â of graph i (N x N, column-major).
   const_dense_map dense_adjacency(int i) const {
     check_graph(i, "dense_adjacency");
+    check_form(dense_on_, "dense_adjacency", "dense");
     return const_dense_map(dense_.data() + dense_offset(i));
   }
   /// CSR Â of graph i (columns local to the graph).
   CsrView<Scalar> csr_adjacency(int i) const {
     check_graph(i, "csr_adjacency");
+    check_form(csr_on_, "csr_adjacency", "csr");
     return adjacency().csr_block(i);
   }
-  /// Both forms of every graph in use, for graph layers.
+  /// The kept forms of every graph in use, for graph layers (a missing form is null).
   AdjacencyView<Scalar> adjacency() const {
     AdjacencyView<Scalar> v;
     v.graphs = size_;
     v.nodes = N;
-    v.dense = dense_.data();
+    v.dense = dense_on_ ? dense_.data() : nullptr;
     v.dense_stride = static_cast<std::ptrdiff_t>(N) * N;
-    v.row_ptr = csr_row_ptr_.data();
-    v.row_ptr_stride = N + 1;
-    v.col = csr_col_.data();
-    v.val = csr_val_.data();
+    if (csr_on_) {
+      v.row_ptr = csr_row_ptr_.data();
+      v.row_ptr_stride = N + 1;
+      v.col = csr_col_.data();
+      v.val = csr_val_.data();
+    }
     v.entry_stride = static_cast<std::ptrdiff_t>(N) * N;
     return v;
   }
@@ -119,8 +138,16 @@ class GraphBatch {
                               std::to_string(size_));
   }
 
+  static void check_form(bool on, const char* what, const char* form) {
+    if (!on)
+      throw std::logic_error(std::string("GraphBatch::") + what + ": this batch keeps no " + form +
+                             " form of Â (see AdjacencyForms at construction)");
+  }
+
   int max_;
   int size_;
+  bool dense_on_;
+  bool csr_on_;
   Eigen::Matrix<Scalar, Eigen::Dynamic, F, Eigen::RowMajor> features_;
   Eigen::Array<std::uint8_t, Eigen::Dynamic, 1> mask_;
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> dense_;

@@ -65,7 +65,8 @@ class GraphConvLayer {
         const CsrView<Scalar> a = adj.csr_block(b);
         kernels::csr_gather<In>(n, a.row_ptr, a.col, a.val, xb, In, hb, In);
       } else {
-        kernels::gemm<In>(n, n, adj.dense_block(b), n, 1, xb, In, hb, In, false);
+        // Â is column-major: element (m, t) at t*n + m.
+        kernels::gemm<In>(n, n, adj.dense_block(b), 1, n, xb, In, hb, In, false);
       }
     }
     kernels::gemm<Out>(rows, In, h_.data(), In, 1, p, Out, y_.data(), Out, false,
@@ -96,8 +97,8 @@ class GraphConvLayer {
         kernels::set_zero<In>(n, dxb, In);
         kernels::csr_scatter_transposed<In>(n, a.row_ptr, a.col, a.val, dhb, In, dxb, In);
       } else {
-        // Âᵀ: element (m, t) is Â[t, m], i.e. a_m = 1, a_t = n.
-        kernels::gemm<In>(n, n, adj_.dense_block(b), 1, n, dhb, In, dxb, In, false);
+        // Âᵀ: element (m, t) is Â(t, m), at m*n + t in column-major storage.
+        kernels::gemm<In>(n, n, adj_.dense_block(b), n, 1, dhb, In, dxb, In, false);
       }
     }
     return dx_.data();

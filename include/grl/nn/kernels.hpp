@@ -86,6 +86,14 @@ inline void gemm(int M, int T, const S* A, std::ptrdiff_t a_m, std::ptrdiff_t a_
                  const S* bias = nullptr) {
   static_assert(W > 0, "kernels::gemm: width W must be positive");
   using P = detail::packet_for<S, W>;
+  // Wide rows run as column panels of two full packets: 8 rows x 2 packets of accumulators
+  // keep the broadcast/load ratio of the 32-wide case instead of spilling or thinning R.
+  constexpr int panel = 2 * detail::packet_size<typename Eigen::internal::packet_traits<S>::type>;
+  if constexpr (W > panel && W % panel == 0 && detail::packet_size<P> > 1) {
+    for (int c = 0; c < W; c += panel)
+      gemm<panel>(M, T, A, a_m, a_t, B + c, ldb, C + c, ldc, accumulate, bias ? bias + c : nullptr);
+    return;
+  }
   constexpr int V = W / detail::packet_size<P>;
   // Enough independent accumulators to hide FMA latency, few enough to stay in registers.
   constexpr int R = V >= 16 ? 1 : (16 / V > 8 ? 8 : 16 / V);

@@ -92,6 +92,11 @@ class GraphQNetwork {
   /// Q values, row b*N + n for node n of graph b. It always has max_batch*N rows: rows of
   /// masked slots and rows past the last batch are 0.
   using q_matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, A, Eigen::RowMajor>;
+  /// The forms of Â the graph layer reads: batches built with only these fill faster.
+  static constexpr AdjacencyForms adjacency_forms =
+      graph_conv_layer::sparse ? AdjacencyForms::csr : AdjacencyForms::dense;
+  /// A batch for this network keeping only the adjacency form it reads.
+  static batch_type make_batch(int max_graphs) { return batch_type(max_graphs, adjacency_forms); }
   using trainable_type = GraphQNetwork<N, F, A, Scalar, Head, Arch, Trainable>;
   using inference_type = GraphQNetwork<N, F, A, Scalar, Head, Arch, ForwardOnly>;
 

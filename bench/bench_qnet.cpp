@@ -1,0 +1,130 @@
+// The reference graph Q-network (DESIGN.md) on ramp-like 40-node graphs: act (forward of one
+// graph), forward+backward on a batch of 32, and the network part of a Double-DQN update
+// (online Q(s), online and target Q(s'), backward, Adam). Counters: flops as a rate.
+//
+//   grl-bench --benchmark_filter='BM_QNet' --benchmark_min_time=0.05
+
+#include <grl/nn/optimizer.hpp>
+#include <grl/rl/q_network.hpp>
+
+#include <benchmark/benchmark.h>
+
+#include <string>
+#include <vector>
+
+namespace {
+
+constexpr int N = 40, F = 8, A = 3, B = 32;
+constexpr int kHumans = 20;  // slots 0..19 HVs, 20..39 AVs (the ramp scenario's layout)
+
+// A ramp-like scene: all 40 vehicles present, AVs linked to each other and to HVs within
+// sensing range (here: with probability 0.25), self-loops; the mask selects the AVs.
+grl::GraphObservation<N, F, float> ramp_like_observation(grl::Rng& rng) {
+  grl::GraphObservation<N, F, float> obs;
+  for (int i = 0; i < N; ++i) {
+    obs.adjacency(i, i) = 1;
+    obs.mask[i] = i >= kHumans ? 1 : 0;
+    for (int f = 0; f < F; ++f) obs.features(i, f) = static_cast<float>(rng.uniform01());
+  }
+  for (int i = kHumans; i < N; ++i)
+    for (int j = 0; j < i; ++j)
+      if (j >= kHumans || rng.uniform01() < 0.25) obs.adjacency(i, j) = obs.adjacency(j, i) = 1;
+  return obs;
+}
+
+template <class Net>
+typename Net::batch_type make_batch(int graphs, std::uint64_t seed) {
+  grl::Rng rng(seed);
+  auto batch = Net::make_batch(graphs);
+  for (int b = 0; b < graphs; ++b) batch.set_graph(b, ramp_like_observation(rng));
+  return batch;
+}
+
+// FLOPs of one forward per node row: every Dense/GraphConv weight product plus the dense
+// aggregation (N multiply-adds per feature per row).
+template <class Net>
+constexpr double forward_flops_per_row() {
+  constexpr double head = std::is_same_v<typename Net::head_type, grl::DuelingHead<A>> ? 32 * (A + 1) : 32 * A;
+  return 2.0 * (8 * 32 + 32 * 32 + 32 * 32 + 32 * 32 + 64 * 32 + 32 * 32 + head) + 2.0 * N * 32;
+}
+
+void set_flops(benchmark::State& state, double flops) {
+  state.counters["flops"] =
+      benchmark::Counter(flops * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+template <class Net>
+void qnet_forward(benchmark::State& state) {
+  auto batch = make_batch<Net>(1, 1);
+  Net net(1, 2);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(net.forward(batch).data());
+    benchmark::ClobberMemory();
+  }
+  set_flops(state, N * forward_flops_per_row<Net>());
+}
+
+template <class Net>
+void qnet_forward_backward(benchmark::State& state) {
+  auto batch = make_batch<Net>(B, 1);
+  Net net(B, 2);
+  typename Net::q_matrix dq = Net::q_matrix::Constant(B * N, A, 0.01f);
+  for (auto _ : state) {
+    net.forward(batch);
+    net.backward(dq);
+    benchmark::DoNotOptimize(net.gradients().data());
+    benchmark::ClobberMemory();
+  }
+  // Backward costs about twice the forward (weight and input gradients), less the first
+  // layer's input gradient.
+  set_flops(state, B * N * 3 * forward_flops_per_row<Net>());
+}
+
+// The network work of one Double-DQN update on a batch of 32: Q(s) online, Q(s') online
+// (argmax) and target (value), backward, Adam step. Targets and loss are the agent's (rl).
+template <class Net>
+void qnet_double_dqn_update(benchmark::State& state) {
+  auto s = make_batch<Net>(B, 1);
+  auto s_next = make_batch<Net>(B, 3);
+  Net online(B, 2);
+  typename Net::inference_type target(online);
+  grl::Adam<float> adam(online.parameters().size());
+  typename Net::q_matrix dq = Net::q_matrix::Constant(B * N, A, 0.01f);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(online.forward(s_next).data());
+    benchmark::DoNotOptimize(target.forward(s_next).data());
+    online.forward(s);
+    online.backward(dq);
+    adam.step(online.parameters(), online.gradients());
+    benchmark::ClobberMemory();
+  }
+  set_flops(state, B * N * 5 * forward_flops_per_row<Net>());
+}
+
+// Filling one batch slot from an observation: copy features and mask, normalise Â (dense
+// and CSR). An update fills 2 x 32 of these (s and s').
+void graph_batch_set_graph(benchmark::State& state, grl::AdjacencyForms forms) {
+  grl::Rng rng(1);
+  const auto obs = ramp_like_observation(rng);
+  grl::GraphBatch<N, F, float> batch(B, forms);
+  int slot = 0;
+  for (auto _ : state) {
+    batch.set_graph(slot, obs);
+    slot = (slot + 1) % B;
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK_CAPTURE(graph_batch_set_graph, dense, grl::AdjacencyForms::dense)->Name("BM_GraphBatch_SetGraph/40/dense");
+BENCHMARK_CAPTURE(graph_batch_set_graph, both, grl::AdjacencyForms::both)->Name("BM_GraphBatch_SetGraph/40/both");
+
+using Plain = grl::GraphQNetwork<N, F, A>;
+using Dueling = grl::GraphQNetwork<N, F, A, float, grl::DuelingHead<A>>;
+
+BENCHMARK_TEMPLATE(qnet_forward, Plain)->Name("BM_QNetForward/plain");
+BENCHMARK_TEMPLATE(qnet_forward, Dueling)->Name("BM_QNetForward/dueling");
+BENCHMARK_TEMPLATE(qnet_forward_backward, Plain)->Name("BM_QNetForwardBackward/plain");
+BENCHMARK_TEMPLATE(qnet_forward_backward, Dueling)->Name("BM_QNetForwardBackward/dueling");
+BENCHMARK_TEMPLATE(qnet_double_dqn_update, Plain)->Name("BM_QNetDoubleDQNUpdate/plain");
+BENCHMARK_TEMPLATE(qnet_double_dqn_update, Dueling)->Name("BM_QNetDoubleDQNUpdate/dueling");
+
+}  // namespace
