@@ -1,10 +1,46 @@
-# Numbered examples (learners read them in order) and the main job, grl-train.
+# ---- numbered examples (issue 8): learners read them in order ----------------------
+# Each NN_name.cpp is one program and one smoke test, ctest name example:NN_name, label
+# "example". What an example needs is read from its includes: <grl/sumo.hpp> links grl::sumo
+# (and without SUMO the test is registered but reports "Skipped"); <benchmark/benchmark.h>
+# links Google Benchmark and runs with a tiny --benchmark_min_time. Files an example writes
+# (SUMO scenarios, checkpoints) go to GRL_EXAMPLE_WORK, below the build tree.
 file(GLOB _grl_examples CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/[0-9][0-9]_*.cpp)
 foreach(src IN LISTS _grl_examples)
   get_filename_component(name ${src} NAME_WE)
+  file(READ ${src} _grl_example_text)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${src})  # includes may change
+  string(FIND "${_grl_example_text}" "<grl/sumo.hpp>" _grl_needs_sumo)
+  string(FIND "${_grl_example_text}" "<benchmark/benchmark.h>" _grl_needs_bench)
+  set(_grl_args)
+  if(_grl_needs_sumo GREATER -1 AND NOT GRL_HAVE_SUMO)
+    if(GRL_BUILD_TESTS)
+      # Registered anyway so the tour stays complete: ctest lists it as skipped, not passed.
+      set(_grl_skip ${CMAKE_CURRENT_BINARY_DIR}/skip_without_sumo.cmake)
+      file(WRITE ${_grl_skip} "message(FATAL_ERROR \"needs SUMO (grl::sumo was not built)\")\n")
+      add_test(NAME example:${name} COMMAND ${CMAKE_COMMAND} -P ${_grl_skip})
+      set_tests_properties(example:${name} PROPERTIES LABELS "example;sumo" SKIP_RETURN_CODE 1)
+    endif()
+    continue()
+  endif()
   add_executable(example_${name} ${src})
   target_link_libraries(example_${name} PRIVATE grl::grl)
-  grl_target_options(example_${name})
+  set(_grl_labels example)
+  if(_grl_needs_sumo GREATER -1)
+    target_link_libraries(example_${name} PRIVATE grl::sumo)
+    list(APPEND _grl_labels sumo)
+  endif()
+  if(_grl_needs_bench GREATER -1)
+    find_package(benchmark REQUIRED)
+    target_link_libraries(example_${name} PRIVATE benchmark::benchmark)
+    set(_grl_args --benchmark_min_time=0.01)
+  endif()
+  target_compile_definitions(example_${name} PRIVATE
+    GRL_EXAMPLE_WORK="${CMAKE_CURRENT_BINARY_DIR}/work/${name}")
+  grl_fast_target(example_${name})
+  if(GRL_BUILD_TESTS)
+    add_test(NAME example:${name} COMMAND example_${name} ${_grl_args})
+    set_tests_properties(example:${name} PROPERTIES LABELS "${_grl_labels}" TIMEOUT 300)
+  endif()
 endforeach()
 
 # ---- grl-train, the main job (issue 6) ---------------------------------------------
