@@ -40,12 +40,15 @@ typename Net::batch_type make_batch(int graphs, std::uint64_t seed) {
   return batch;
 }
 
-// FLOPs of one forward per node row: every Dense/GraphConv weight product plus the dense
-// aggregation (N multiply-adds per feature per row).
+// FLOPs of one forward of one graph, as executed: encoder, graph-conv weights and the dense
+// aggregation on all N rows; graph FC, policy and head on the agent rows only (the network
+// skips the others, whose Q is 0).
 template <class Net>
-constexpr double forward_flops_per_row() {
+constexpr double forward_flops_per_graph() {
   constexpr double head = std::is_same_v<typename Net::head_type, grl::DuelingHead<A>> ? 32 * (A + 1) : 32 * A;
-  return 2.0 * (8 * 32 + 32 * 32 + 32 * 32 + 32 * 32 + 64 * 32 + 32 * 32 + head) + 2.0 * N * 32;
+  constexpr double all_rows = 2.0 * (8 * 32 + 32 * 32 + 32 * 32) + 2.0 * N * 32;
+  constexpr double agent_rows = 2.0 * (32 * 32 + 64 * 32 + 32 * 32 + head);
+  return N * all_rows + (N - kHumans) * agent_rows;
 }
 
 void set_flops(benchmark::State& state, double flops) {
@@ -61,7 +64,7 @@ void qnet_forward(benchmark::State& state) {
     benchmark::DoNotOptimize(net.forward(batch).data());
     benchmark::ClobberMemory();
   }
-  set_flops(state, N * forward_flops_per_row<Net>());
+  set_flops(state, forward_flops_per_graph<Net>());
 }
 
 template <class Net>
@@ -77,7 +80,7 @@ void qnet_forward_backward(benchmark::State& state) {
   }
   // Backward costs about twice the forward (weight and input gradients), less the first
   // layer's input gradient.
-  set_flops(state, B * N * 3 * forward_flops_per_row<Net>());
+  set_flops(state, B * 3 * forward_flops_per_graph<Net>());
 }
 
 // The network work of one Double-DQN update on a batch of 32: Q(s) online, Q(s') online
@@ -98,7 +101,7 @@ void qnet_double_dqn_update(benchmark::State& state) {
     adam.step(online.parameters(), online.gradients());
     benchmark::ClobberMemory();
   }
-  set_flops(state, B * N * 5 * forward_flops_per_row<Net>());
+  set_flops(state, B * 5 * forward_flops_per_graph<Net>());
 }
 
 // Filling one batch slot from an observation: copy features and mask, normalise Â (dense

@@ -42,6 +42,15 @@ struct bind_layers<In, Scalar, Cap, Spec, Rest...> {
   static constexpr int output_width = next::output_width;
 };
 
+// A graph layer mixes rows through the adjacency (it names its aggregation form).
+template <class L>
+inline constexpr bool is_graph_layer = requires { typename L::aggregation; };
+
+template <class Tuple>
+struct any_graph_layer;
+template <class... L>
+struct any_graph_layer<std::tuple<L...>> : std::bool_constant<(is_graph_layer<L> || ...)> {};
+
 template <class List>
 struct is_layers : std::false_type {};
 template <class... Specs>
@@ -70,6 +79,8 @@ class Chain<In, Scalar, Cap, Layers<Specs...>> {
   static constexpr int input_width = In;
   static constexpr int output_width = binder::output_width;
   static constexpr std::size_t layer_count = sizeof...(Specs);
+  /// Whether a layer mixes rows through the adjacency (otherwise rows are independent).
+  static constexpr bool has_graph_layers = detail::any_graph_layer<layers_tuple>::value;
 
  private:
   template <std::size_t... I>

@@ -49,7 +49,9 @@ concept QNetworkArchitecture = requires {
 /// Q-network over GraphBatch<N, F, Scalar>, A actions per node.
 ///
 /// Parameters are one flat vector in the order encoder, graph conv, graph FC, policy, head
-/// (each layer: W row-major In x Out, then bias). forward/backward never allocate.
+/// (each layer: W row-major In x Out, then bias). forward/backward never allocate. The
+/// encoder and graph conv run on every node; the graph FC, policy and head only on agent rows
+/// (mask 1), the only rows whose Q is not 0 by definition.
 ///
 /// @tparam Head  PlainHead<A>, DuelingHead<A> or any QHead with num_actions == A
 /// @tparam Arch  blocks of the network (ReferenceArchitecture by default)
@@ -75,6 +77,13 @@ class GraphQNetwork {
   static constexpr int policy_width = policy_chain::output_width;
   using head_layer = typename Head::template bind<policy_width, Scalar, Cap>;
   static_assert(head_layer::output_width == A, "GraphQNetwork: the bound head does not output A values");
+  static constexpr int graph_conv_width = graph_conv_layer::output_width;
+  // After the graph convolution rows are independent, so only agent rows (mask 1) are
+  // computed from there on: other rows' Q is 0 and their gradient is 0 by definition.
+  static_assert(!graph_fc_chain::has_graph_layers && !policy_chain::has_graph_layers &&
+                    !detail::is_graph_layer<head_layer>,
+                "GraphQNetwork: graph_fc, policy and head must be per-node layers (put graph "
+                "layers in graph_conv)");
 
   static constexpr std::size_t off_graph_conv = encoder_chain::parameter_count;
   static constexpr std::size_t off_graph_fc = off_graph_conv + graph_conv_layer::parameter_count;
@@ -134,22 +143,28 @@ class GraphQNetwork {
     const Scalar* p = params_.data();
     const Scalar* e = encoder_.forward(p, batch.features_data(), rows, adj);
     const Scalar* gc = graph_conv_.forward(p + off_graph_conv, e, rows, adj);
-    const Scalar* g = graph_fc_.forward(p + off_graph_fc, gc, rows, adj);
+    // Gather the agent rows: the graph FC, policy and head run on these only.
+    int k = 0;
     for (int i = 0; i < rows; ++i) {
-      Scalar* c = concat_.data() + static_cast<std::ptrdiff_t>(i) * concat_width;
-      const Scalar* gi = g + static_cast<std::ptrdiff_t>(i) * graph_width;
-      const Scalar* ei = e + static_cast<std::ptrdiff_t>(i) * encoder_width;
-      for (int j = 0; j < graph_width; ++j) c[j] = gi[j];
-      for (int j = 0; j < encoder_width; ++j) c[graph_width + j] = ei[j];
+      agent_rows_[k] = i;
+      k += mask_[i] != 0;
     }
-    const Scalar* h = policy_.forward(p + off_policy, concat_.data(), rows, adj);
-    const Scalar* q = head_.forward(p + off_head, h, rows, adj);
-    Scalar* out = q_.data();
-    for (int i = 0; i < rows; ++i) {
-      const bool keep = mask_[i] != 0;
-      for (int a = 0; a < A; ++a) out[i * A + a] = keep ? q[i * A + a] : Scalar(0);
+    agents_ = k;
+    for (int r = 0; r < k; ++r)
+      copy_row<graph_conv_width>(gc, agent_rows_[r], gc_agents_.data(), r);
+    const Scalar* g = graph_fc_.forward(p + off_graph_fc, gc_agents_.data(), k, adj);
+    for (int r = 0; r < k; ++r) {
+      Scalar* c = concat_.data() + static_cast<std::ptrdiff_t>(r) * concat_width;
+      const Scalar* gr = g + static_cast<std::ptrdiff_t>(r) * graph_width;
+      const Scalar* er = e + static_cast<std::ptrdiff_t>(agent_rows_[r]) * encoder_width;
+      for (int j = 0; j < graph_width; ++j) c[j] = gr[j];
+      for (int j = 0; j < encoder_width; ++j) c[graph_width + j] = er[j];
     }
-    for (std::ptrdiff_t k = static_cast<std::ptrdiff_t>(rows) * A; k < q_.size(); ++k) out[k] = 0;
+    const Scalar* h = policy_.forward(p + off_policy, concat_.data(), k, adj);
+    const Scalar* q = head_.forward(p + off_head, h, k, adj);
+    q_.setZero();
+    for (int r = 0; r < k; ++r)
+      for (int a = 0; a < A; ++a) q_(agent_rows_[r], a) = q[r * A + a];
     return q_;
   }
 
@@ -157,6 +172,8 @@ class GraphQNetwork {
   const q_matrix& q_values() const { return q_; }
   /// Rows of the last forward: batch.size() * N.
   int rows() const { return rows_; }
+  /// Agent rows (mask 1) of the last forward.
+  int agents() const { return agents_; }
 
   /// dL/dQ for the last forward (dq has at least rows() rows; rows of masked slots are
   /// ignored, so they get zero gradient). SETS gradients() (does not accumulate).
@@ -166,28 +183,28 @@ class GraphQNetwork {
     if (dq.rows() < rows_)
       throw std::invalid_argument("GraphQNetwork::backward: dq has " + std::to_string(dq.rows()) +
                                   " rows, expected at least batch.size() * N = " + std::to_string(rows_));
-    const int rows = rows_;
-    for (int i = 0; i < rows; ++i) {
-      const bool keep = mask_[i] != 0;
-      for (int a = 0; a < A; ++a) dq_masked_[i * A + a] = keep ? dq(i, a) : Scalar(0);
-    }
+    const int rows = rows_, k = agents_;
+    for (int r = 0; r < k; ++r)
+      for (int a = 0; a < A; ++a) dq_agents_[r * A + a] = dq(agent_rows_[r], a);
     const Scalar* p = params_.data();
     Scalar* g = grads_.data();
-    const Scalar* dh = head_.backward(p + off_head, g + off_head, dq_masked_.data(), true);
+    const Scalar* dh = head_.backward(p + off_head, g + off_head, dq_agents_.data(), true);
     const Scalar* dc = policy_.backward(p + off_policy, g + off_policy, dh, true);
-    for (int i = 0; i < rows; ++i) {
-      const Scalar* c = dc + static_cast<std::ptrdiff_t>(i) * concat_width;
-      Scalar* dg = d_graph_.data() + static_cast<std::ptrdiff_t>(i) * graph_width;
-      for (int j = 0; j < graph_width; ++j) dg[j] = c[j];
-    }
+    for (int r = 0; r < k; ++r)
+      copy_row<graph_width>(dc, r, d_graph_.data(), r, concat_width);
     const Scalar* dgc = graph_fc_.backward(p + off_graph_fc, g + off_graph_fc, d_graph_.data(), true);
-    const Scalar* de_graph = graph_conv_.backward(p + off_graph_conv, g + off_graph_conv, dgc, true);
-    // The encoder output feeds both the graph block and the skip half of the concatenation.
-    for (int i = 0; i < rows; ++i) {
-      const Scalar* c = dc + static_cast<std::ptrdiff_t>(i) * concat_width + graph_width;
-      const Scalar* dg = de_graph + static_cast<std::ptrdiff_t>(i) * encoder_width;
-      Scalar* de = d_encoder_.data() + static_cast<std::ptrdiff_t>(i) * encoder_width;
-      for (int j = 0; j < encoder_width; ++j) de[j] = dg[j] + c[j];
+    // Back to all rows for the graph convolution: non-agent rows get zero gradient.
+    std::fill_n(d_gc_.data(), static_cast<std::ptrdiff_t>(rows) * graph_conv_width, Scalar(0));
+    for (int r = 0; r < k; ++r)
+      copy_row<graph_conv_width>(dgc, r, d_gc_.data(), agent_rows_[r]);
+    const Scalar* de_graph = graph_conv_.backward(p + off_graph_conv, g + off_graph_conv, d_gc_.data(), true);
+    // The encoder output feeds both the graph block and (agent rows) the skip half of the
+    // concatenation.
+    std::copy_n(de_graph, static_cast<std::ptrdiff_t>(rows) * encoder_width, d_encoder_.data());
+    for (int r = 0; r < k; ++r) {
+      const Scalar* c = dc + static_cast<std::ptrdiff_t>(r) * concat_width + graph_width;
+      Scalar* de = d_encoder_.data() + static_cast<std::ptrdiff_t>(agent_rows_[r]) * encoder_width;
+      for (int j = 0; j < encoder_width; ++j) de[j] += c[j];
     }
     encoder_.backward(p, g, d_encoder_.data(), false);
   }
@@ -234,14 +251,22 @@ class GraphQNetwork {
         policy_(max_batch * N),
         head_(max_batch * N),
         params_(parameter_count, Scalar(0)),
+        agent_rows_(static_cast<std::size_t>(max_batch) * N, 0),
+        gc_agents_(static_cast<std::size_t>(max_batch) * N * graph_conv_width, Scalar(0)),
         concat_(static_cast<std::size_t>(max_batch) * N * concat_width, Scalar(0)),
         q_(q_matrix::Zero(static_cast<Eigen::Index>(max_batch) * N, A)) {
     if constexpr (Cap::trainable) {
       grads_.assign(parameter_count, Scalar(0));
-      dq_masked_.assign(static_cast<std::size_t>(max_batch) * N * A, Scalar(0));
+      dq_agents_.assign(static_cast<std::size_t>(max_batch) * N * A, Scalar(0));
+      d_gc_.assign(static_cast<std::size_t>(max_batch) * N * graph_conv_width, Scalar(0));
       d_graph_.assign(static_cast<std::size_t>(max_batch) * N * graph_width, Scalar(0));
       d_encoder_.assign(static_cast<std::size_t>(max_batch) * N * encoder_width, Scalar(0));
     }
+  }
+  // dst row d (leading dimension W) = src row s (leading dimension ld).
+  template <int W>
+  static void copy_row(const Scalar* src, int s, Scalar* dst, int d, int ld = W) {
+    std::copy_n(src + static_cast<std::ptrdiff_t>(s) * ld, W, dst + static_cast<std::ptrdiff_t>(d) * W);
   }
   static int check_max_batch(int b) {
     if (b < 1) throw std::invalid_argument("GraphQNetwork: max_batch = " + std::to_string(b) + ", expected >= 1");
@@ -250,6 +275,7 @@ class GraphQNetwork {
 
   int max_batch_;
   int rows_ = 0;
+  int agents_ = 0;
   const std::uint8_t* mask_ = nullptr;
   encoder_chain encoder_;
   graph_conv_layer graph_conv_;
@@ -257,7 +283,8 @@ class GraphQNetwork {
   policy_chain policy_;
   head_layer head_;
   std::vector<Scalar> params_, grads_;
-  std::vector<Scalar> concat_, dq_masked_, d_graph_, d_encoder_;
+  std::vector<int> agent_rows_;
+  std::vector<Scalar> gc_agents_, concat_, dq_agents_, d_graph_, d_gc_, d_encoder_;
   q_matrix q_;
 };
 
