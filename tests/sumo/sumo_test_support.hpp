@@ -2,6 +2,8 @@
 // Shared set-up of the real-SUMO tests: a per-test work directory below the build tree and a
 // deterministic random action source.
 
+#include "lsan_suppressions.hpp"
+
 #include <grl/sumo.hpp>
 
 #include <cstdint>

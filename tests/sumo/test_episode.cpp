@@ -243,3 +243,28 @@ TEST_CASE("modes: lane-change modes per control mode, the safe RL mode runs an e
     }
   }
 }
+
+TEST_CASE("reference_code preset: its speeds normalise the features and HV-HV edges appear") {
+  auto c = grl::sumo::reference_code_preset();
+  c.work_dir = grl_test::sumo_config("episode_reference").work_dir;
+  Env env(c);
+  grl_test::RandomActions actions(12);
+  env.reset(3);
+  int hv_hv_edges = 0;
+  for (int t = 0; t < 600; ++t) {
+    const grl::StepResult r = env.step(actions.next());
+    const auto& o = env.observation();
+    for (int i = 0; i < Env::num_hv; ++i) {
+      if (o.adjacency(i, i) == 0) continue;
+      CHECK(o.features(i, 0) * c.hv_max_speed == doctest::Approx(libsumo::Vehicle::getSpeed(env.vehicle_id(i))).epsilon(1e-5));
+      for (int j = i + 1; j < Env::num_hv; ++j) {
+        if (o.adjacency(j, j) == 0) continue;
+        const bool near = std::abs(o.features(i, 1) - o.features(j, 1)) * c.highway_length < c.sensing_range - 1e-3;
+        if (near) CHECK(o.adjacency(i, j) == 1);
+        hv_hv_edges += o.adjacency(i, j);
+      }
+    }
+    if (r.done || r.truncated) break;
+  }
+  CHECK(hv_hv_edges > 0);
+}
