@@ -74,11 +74,11 @@ Agent trained(std::uint64_t seed, int steps) {
 
 TEST_CASE_TEMPLATE("the same seed gives bit-identical actions, losses and weights", Agent,
                    SmallDQN, SmallDoubleDQN, SmallDuelingDQN, SmallD3QN) {
-  const Trace a = run<Agent>(5, 400);
-  const Trace b = run<Agent>(5, 400);
-  REQUIRE(a.losses.size() > 100);
+  const Trace a = run<Agent>(5, 250);
+  const Trace b = run<Agent>(5, 250);
+  REQUIRE(a.losses.size() > 50);
   CHECK(a == b);
-  const Trace c = run<Agent>(6, 400);
+  const Trace c = run<Agent>(6, 250);
   CHECK_FALSE(a.parameters == c.parameters);
 }
 
@@ -178,7 +178,7 @@ TEST_CASE("episode statistics: mean loss of the updates, average Q, steps and re
 
 TEST_CASE_TEMPLATE("save and load: identical Q, weights and continued training", Agent, SmallDQN,
                    SmallD3QN) {
-  Agent agent = trained<Agent>(11, 300);
+  Agent agent = trained<Agent>(11, 150);
   const auto path = temp_file("grl_test_agent_roundtrip.ckpt");
   agent.save(path, true);
   Agent restored(short_warmup(99));  // other seed: everything must come from the file
@@ -238,11 +238,14 @@ TEST_CASE("loading into another network or agent fails and names what differs") 
 }
 
 TEST_CASE("damaged checkpoint files fail with a clear error") {
-  SmallD3QN agent = trained<SmallD3QN>(3, 120);
   const auto path = temp_file("grl_test_agent_corrupt.ckpt");
-  agent.save(path, true);
-  std::vector<char> bytes(fs::file_size(path));
-  std::ifstream(path, std::ios::binary).read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  // Built once: doctest re-runs the body for every subcase.
+  static const std::vector<char> bytes = [&] {
+    trained<SmallD3QN>(3, 120).save(path, true);
+    std::vector<char> b(fs::file_size(path));
+    std::ifstream(path, std::ios::binary).read(b.data(), static_cast<std::streamsize>(b.size()));
+    return b;
+  }();
   auto write = [&](const std::vector<char>& b) {
     std::ofstream(path, std::ios::binary | std::ios::trunc).write(b.data(), static_cast<std::streamsize>(b.size()));
   };

@@ -244,7 +244,9 @@ class Agent {
 
   // ---- checkpoints -------------------------------------------------------------------
   /// Adds this agent's sections ("agent", "online", "target", "adam", "rng", "replay" when
-  /// with_replay) to a checkpoint whose signature is shape_signature().
+  /// with_replay) to a checkpoint whose signature is shape_signature(). Hyper-parameters are
+  /// not stored: they are the run's configuration, so load into an agent built with the same
+  /// AgentParameters (the seed may differ: the random stream comes from the file).
   void write_checkpoint(io::CheckpointWriter& w, bool with_replay) const {
     auto& meta = w.section("agent");
     meta.put_string(Target::name);
