@@ -26,6 +26,25 @@ int lane_of(const Env::observation_type& o, int i) {
   return -1;
 }
 
+/// DESIGN.md's intention term of AV slot i, from the observation alone: X, lane and ramp
+/// from the features, the edge from X and the network's edge offsets.
+double expected_intention(const Env& env, const Env::observation_type& o, int i) {
+  const auto& c = env.config();
+  const double x = static_cast<double>(o.features(i, 1)) * c.highway_length;
+  const int lane = lane_of(o, i);
+  const int ramp = o.features(i, 7) == 1.0f ? 1 : 0;
+  int edge = -1;  // inside a junction: no term
+  for (int k = 0; k < 3; ++k) {
+    const double end = k < 2 ? env.junction_offset(k + 1) : env.road_length();
+    if (x >= env.highway_edge_offset(k) - 1e-3 && x <= end + 1e-3) edge = k;
+  }
+  const double r0 = c.ramp_positions[0], r1 = c.ramp_positions[1];
+  if (ramp == 0 && edge == 0) return lane == 0 ? (r0 - x) / r0 : lane == 2 ? -(1.0 - (r0 - x) / r0) : 0.0;
+  if (ramp == 1 && edge == 0) return lane == 0 ? (r0 - x) / r0 - 1.0 : 0.0;
+  if (ramp == 1 && edge == 1) return lane == 0 ? (r1 - x) / (r1 - r0) : lane == 2 ? -(1.0 - (r1 - x) / (r1 - r0)) : 0.0;
+  return 0.0;
+}
+
 /// Runs an episode, checking per step what can be checked from the outside, and returns the
 /// number of agent steps. `recompute_lane_changes`: P_LC from the observations' lane one-hot.
 struct EpisodeLog {
@@ -37,6 +56,7 @@ struct EpisodeLog {
   bool done = false;
   bool truncated = false;
   int penalised_changes = 0;
+  double intention_abs_sum = 0.0;
 };
 
 EpisodeLog run_episode(Env& env, std::uint64_t seed, std::uint32_t action_seed) {
@@ -56,13 +76,14 @@ EpisodeLog run_episode(Env& env, std::uint64_t seed, std::uint32_t action_seed) 
     REQUIRE(r.reward == doctest::Approx(w.intention * terms.intention + w.average_speed * terms.average_speed -
                                         w.lane_change * terms.lane_change - w.collision * terms.collision));
     int penalised = 0;
-    double speed = 0.0;
+    double speed = 0.0, intention = 0.0;
     int avs = 0;
     for (int i = 0; i < Env::num_nodes; ++i) {
       if (o.adjacency(i, i) == 1) log.seen_slots.insert(i);
       if (o.mask(i) == 0) continue;
       speed += o.features(i, 0);
       ++avs;
+      intention += expected_intention(env, o, i);
       if (prev.mask(i) == 1 && lane_of(prev, i) != lane_of(o, i)) {
         penalised += (t - last_change[static_cast<std::size_t>(i)] < cfg.lane_change_window) ? 1 : 0;
         last_change[static_cast<std::size_t>(i)] = t;
@@ -72,6 +93,8 @@ EpisodeLog run_episode(Env& env, std::uint64_t seed, std::uint32_t action_seed) 
     log.av_speed_samples += avs;
     if (avs > 0) REQUIRE(terms.average_speed == doctest::Approx(speed / avs).epsilon(1e-5));
     REQUIRE(terms.lane_change == penalised);
+    REQUIRE(terms.intention == doctest::Approx(intention).epsilon(1e-4));
+    log.intention_abs_sum += std::abs(intention);
     log.penalised_changes += penalised;
     prev = o;
     if (r.done || r.truncated) {
@@ -121,12 +144,13 @@ TEST_CASE("rule-based episode: all 40 vehicles appear, ends with every AV gone, 
   CHECK_THROWS_AS(env.step(Env::actions_type::Ones()), std::logic_error);
 }
 
-TEST_CASE("RL episode under random actions: metrics and the lane-change penalty match the step log") {
+TEST_CASE("RL episode under random actions: metrics, intention and lane-change terms match the step log") {
   Env env(grl_test::sumo_config("episode_rl"));
   const EpisodeLog log = run_episode(env, 5, 2);
   CHECK(log.done);
   check_metrics_match_log(env, log);
   CHECK(log.penalised_changes > 0);  // random actions change lanes often
+  CHECK(log.intention_abs_sum > 1.0);
   const auto& m = env.metrics();
   CHECK(m.own_ramp_exits >= 1);
   CHECK(m.highway_end_exits >= 1);  // random lane choice misses ramps
