@@ -268,6 +268,7 @@ TEST_CASE("damaged checkpoint files fail with a clear error") {
     grl::AgentParameters p = fast_parameters(1);
     p.replay_capacity = 100;
     SmallD3QN small(p);
+    write(bytes);
     CHECK_THROWS_WITH_AS(small.load(path), doctest::Contains("replay capacity 5000"), grl::io::CheckpointError);
   }
   fs::remove(path);
