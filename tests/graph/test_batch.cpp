@@ -18,7 +18,7 @@ grl::GraphObservation<3, 2, float> small_observation(float base) {
 }  // namespace
 
 TEST_CASE("set_graph copies features and mask into the graph's rows and normalises Â") {
-  grl::GraphBatch<3, 2, float> batch(2);
+  grl::GraphBatch<3, 2, float> batch(2, grl::AdjacencyForms::both);
   CHECK(batch.size() == 2);
   CHECK(batch.rows() == 6);
   batch.set_graph(1, small_observation(5));
@@ -72,11 +72,11 @@ TEST_CASE("a batch keeps only the forms of Â it was built for") {
   CHECK(!csr_only.adjacency().has_dense());
   CHECK(csr_only.csr_adjacency(0).nonzeros() == 4);
   CHECK_THROWS_AS(csr_only.dense_adjacency(0), std::logic_error);
-  CHECK(grl::GraphBatch<3, 2, float>(1).forms() == grl::AdjacencyForms::both);
+  CHECK(grl::GraphBatch<3, 2, float>(1).forms() == grl::AdjacencyForms::dense);
 }
 
 TEST_CASE("overwriting a graph replaces its edges entirely") {
-  grl::GraphBatch<3, 2, float> batch(1);
+  grl::GraphBatch<3, 2, float> batch(1, grl::AdjacencyForms::both);
   batch.set_graph(0, small_observation(1));
   grl::GraphObservation<3, 2, float> empty;
   batch.set_graph(0, empty);

@@ -43,7 +43,7 @@ TEST_CASE("Chain derives input widths and lays parameters out in layer order") {
 TEST_CASE("a composed network's gradients match finite differences (inputs and parameters)") {
   constexpr int N = 6, F = 8;
   Rng rng(3);
-  GraphBatch<N, F, double> batch(2);
+  GraphBatch<N, F, double> batch(2, AdjacencyForms::both);
   for (int b = 0; b < 2; ++b) batch.set_graph(b, test::random_observation<N, F, double>(rng, 0.5));
   Network<F, Mixed, double> net(batch.rows(), 17);
   std::vector<double> x(batch.features_data(), batch.features_data() + batch.rows() * F);
@@ -65,7 +65,7 @@ concept HasGradients = requires(T& t) { t.gradients(); };
 TEST_CASE("the forward-only twin copies parameters and computes the same outputs") {
   constexpr int N = 5, F = 8;
   Rng rng(8);
-  GraphBatch<N, F, float> batch(1);
+  GraphBatch<N, F, float> batch(1, AdjacencyForms::both);
   batch.set_graph(0, test::random_observation<N, F, float>(rng, 0.5, 0.0));
   Network<F, Mixed> net(N, 9);
   InferenceNetwork<F, Mixed> twin(net);

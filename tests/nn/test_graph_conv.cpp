@@ -33,7 +33,7 @@ TEST_CASE_TEMPLATE("GraphConv on a hand-computed 4-node graph with an isolated n
       0, 1,              //
       2, 2,              //
       3, -1;
-  grl::GraphBatch<4, 2, double> batch(1);
+  grl::GraphBatch<4, 2, double> batch(1, grl::AdjacencyForms::both);
   batch.set_graph(0, obs);
 
   // W = [[1, 2], [0, -1]], b = [0, -1].
@@ -64,7 +64,7 @@ TEST_CASE_TEMPLATE("GraphConv gradients match finite differences", L,
                    GraphConvLayer<32, 32, ReLU, WithBias, SparseAggregation, double, Trainable>) {
   constexpr int In = L::input_width;
   grl::Rng rng(5);
-  grl::GraphBatch<7, In, double> batch(3);
+  grl::GraphBatch<7, In, double> batch(3, grl::AdjacencyForms::both);
   for (int b = 0; b < 3; ++b) batch.set_graph(b, grl::test::random_observation<7, In, double>(rng, 0.4));
   grl::test::check_layer_gradients<L>(batch.rows(), batch.adjacency(), 31);
 }
@@ -112,7 +112,7 @@ template <int N>
 void dense_and_csr_agree(double density, std::uint64_t seed) {
   constexpr int F = 16;
   grl::Rng rng(seed);
-  grl::GraphBatch<N, F, double> batch(2);
+  grl::GraphBatch<N, F, double> batch(2, grl::AdjacencyForms::both);
   for (int b = 0; b < 2; ++b) batch.set_graph(b, grl::test::random_observation<N, F, double>(rng, density));
   using D = GraphConvLayer<F, 8, ReLU, WithBias, DenseAggregation, double, Trainable>;
   using S = GraphConvLayer<F, 8, ReLU, WithBias, SparseAggregation, double, Trainable>;
@@ -145,7 +145,7 @@ TEST_CASE("dense and CSR aggregation agree on random graphs of several sizes and
 }
 
 TEST_CASE("GraphConv rejects rows that do not match the graphs, or a missing form") {
-  grl::GraphBatch<4, 2, double> batch(2);
+  grl::GraphBatch<4, 2, double> batch(2, grl::AdjacencyForms::both);
   GraphConvLayer<2, 2, ReLU, NoBias, SparseAggregation, double, Trainable> conv(8);
   std::vector<double> p(4), x(16);
   CHECK_THROWS_WITH_AS(conv.forward(p.data(), x.data(), 5, batch.adjacency()),

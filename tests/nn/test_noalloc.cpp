@@ -24,7 +24,7 @@ using Wide = Layers<Dense<64>, GraphConv<128, ReLU, WithBias>, GraphConv<32, ReL
 TEST_CASE("forward, backward and Adam allocate nothing after construction") {
   constexpr int N = 40, F = 8, B = 32;
   Rng rng(1);
-  GraphBatch<N, F, float> batch(B);
+  GraphBatch<N, F, float> batch(B, AdjacencyForms::both);
   std::vector<GraphObservation<N, F, float>> obs;
   for (int b = 0; b < B; ++b) obs.push_back(test::random_observation<N, F, float>(rng, 0.3));
   Network<F, Wide> net(B * N, 2);

@@ -166,7 +166,7 @@ TEST_CASE("make_batch keeps the form the graph layer reads; a batch without it i
   batch.set_graph(0, obs);
   Plain net(1, 14);
   const Plain::q_matrix q = net.forward(batch);
-  Plain::batch_type both(1);
+  Plain::batch_type both(1, AdjacencyForms::both);
   both.set_graph(0, obs);
   CHECK(net.forward(both) == q);
   Plain::batch_type csr_only(1, AdjacencyForms::csr);

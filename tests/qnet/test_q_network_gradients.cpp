@@ -27,7 +27,7 @@ void check_q_network_gradients(double density, std::uint64_t seed) {
   constexpr int N = Net::num_nodes, F = Net::num_features, A = Net::num_actions;
   constexpr int B = 2;
   Rng rng(seed);
-  typename Net::batch_type batch(B);
+  auto batch = Net::make_batch(B);  // Small aggregates through CSR
   for (int b = 0; b < B; ++b) batch.set_graph(b, test::random_observation<N, F, double>(rng, density));
   Net net(B, seed + 1);
   typename Net::q_matrix r(B * N, A);

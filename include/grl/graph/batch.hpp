@@ -15,8 +15,9 @@
 
 namespace grl {
 
-/// Which forms of Â a GraphBatch keeps. The CSR form costs about as much as the dense one
-/// to build; a network whose graph layers all aggregate densely needs only `dense`.
+/// Which forms of Â a GraphBatch keeps. Building the CSR form costs more than the dense one
+/// (about 1.3 vs 0.5 us at N = 40), so only dense is kept unless asked: layers with
+/// SparseAggregation need `csr` or `both` (GraphQNetwork::make_batch picks the right one).
 enum class AdjacencyForms { dense, csr, both };
 
 /// Up to `max_graphs` graphs of N slots and F features. All storage is allocated by the
@@ -40,7 +41,7 @@ class GraphBatch {
   using const_dense_map = Eigen::Map<const Eigen::Matrix<Scalar, N, N>>;
 
   /// A batch of max_graphs empty graphs (size() == max_graphs) keeping the given forms of Â.
-  explicit GraphBatch(int max_graphs, AdjacencyForms forms = AdjacencyForms::both)
+  explicit GraphBatch(int max_graphs, AdjacencyForms forms = AdjacencyForms::dense)
       : max_(max_graphs), size_(max_graphs),
         dense_on_(forms != AdjacencyForms::csr), csr_on_(forms != AdjacencyForms::dense) {
     if (max_graphs < 1)

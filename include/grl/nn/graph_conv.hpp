@@ -122,7 +122,8 @@ class GraphConvLayer {
     if (sparse ? !adj.has_csr() : !adj.has_dense())
       throw std::invalid_argument(std::string("GraphConvLayer::forward: the adjacency has no ") +
                                   (sparse ? "CSR" : "dense") + " form, which this layer (" +
-                                  Agg::name + ") reads");
+                                  Agg::name + ") reads: build the GraphBatch with AdjacencyForms::" +
+                                  (sparse ? "csr" : "dense") + " or ::both");
   }
 
   int max_rows_;
