@@ -87,3 +87,17 @@ TEST_CASE("gcn_norm on a CSR pattern matches the dense normalisation") {
     for (int k = norm.row_ptr()[i]; k < norm.row_ptr()[i + 1]; ++k)
       CHECK(norm.values()[k] == doctest::Approx(dense[norm.col()[k] * 5 + i]).epsilon(1e-15));
 }
+
+TEST_CASE("gcn_norm_dense on a runtime-size adjacency equals the fixed-size result") {
+  const auto fixed = example_adjacency();
+  const Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic> dynamic = fixed;
+  double s1[5], s2[5], a[25], b[25];
+  grl::gcn_norm_dense(fixed, s1, a);
+  grl::gcn_norm_dense(dynamic, s2, b);
+  for (int k = 0; k < 25; ++k) CHECK(a[k] == b[k]);
+  // A block of a larger matrix: columns are contiguous but 5 apart (outer stride 5).
+  double s3[3], c[9];
+  grl::gcn_norm_dense(fixed.topLeftCorner<3, 3>(), s3, c);
+  CHECK(c[0] == doctest::Approx(0.5));        // node 0: degree 2
+  CHECK(c[4] == doctest::Approx(1.0 / 3));    // node 1: degree 3
+}
