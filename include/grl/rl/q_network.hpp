@@ -131,7 +131,8 @@ class GraphQNetwork {
     copy_parameters_from(source.parameters());
   }
 
-  /// Q of every node of the batch's graphs (batch.size() <= max_batch()).
+  /// Q of every node of the batch's graphs (batch.size() <= max_batch()). backward() reads
+  /// the batch's mask again, so keep the batch unchanged until then.
   const q_matrix& forward(const batch_type& batch) {
     const int rows = batch.rows();
     if (batch.size() > max_batch_)
