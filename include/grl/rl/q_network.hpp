@@ -131,15 +131,15 @@ class GraphQNetwork {
     copy_parameters_from(source.parameters());
   }
 
-  /// Q of every node of the batch's graphs (batch.size() <= max_batch()). backward() reads
-  /// the batch's mask again, so keep the batch unchanged until then.
+  /// Q of every node of the batch's graphs (batch.size() <= max_batch()). The agent rows
+  /// (mask 1) are recorded for backward(); the batch itself is not read again.
   const q_matrix& forward(const batch_type& batch) {
     const int rows = batch.rows();
     if (batch.size() > max_batch_)
       throw std::invalid_argument("GraphQNetwork::forward: batch of " + std::to_string(batch.size()) +
                                   " graphs, expected at most max_batch = " + std::to_string(max_batch_));
     rows_ = rows;
-    mask_ = batch.mask_data();
+    const std::uint8_t* mask = batch.mask_data();
     const AdjacencyView<Scalar> adj = batch.adjacency();
     const Scalar* p = params_.data();
     const Scalar* e = encoder_.forward(p, batch.features_data(), rows, adj);
@@ -148,7 +148,7 @@ class GraphQNetwork {
     int k = 0;
     for (int i = 0; i < rows; ++i) {
       agent_rows_[k] = i;
-      k += mask_[i] != 0;
+      k += mask[i] != 0;
     }
     agents_ = k;
     for (int r = 0; r < k; ++r)
@@ -277,7 +277,6 @@ class GraphQNetwork {
   int max_batch_;
   int rows_ = 0;
   int agents_ = 0;
-  const std::uint8_t* mask_ = nullptr;
   encoder_chain encoder_;
   graph_conv_layer graph_conv_;
   graph_fc_chain graph_fc_;
