@@ -35,7 +35,7 @@ void run_steps(benchmark::State& state) {
   std::uint64_t seed = 1;
   env.reset(seed);
   long episodes = 1;
-  double ours = 0.0, sumo = 0.0;
+  double ours = 0.0, sumo = 0.0, apply = 0.0;
   for (auto _ : state) {
     for (int i = 0; i < Env::num_nodes; ++i) actions(i) = static_cast<std::int32_t>(rng() % 3);
     grl::StepResult r;
@@ -51,6 +51,7 @@ void run_steps(benchmark::State& state) {
       benchmark::DoNotOptimize(env.observation().features.data());
       const double t4 = seconds();
       ours += (t1 - t0) + (t4 - t3);
+      apply += t1 - t0;
       sumo += t3 - t2;
       state.SetIterationTime((t1 - t0) + (t4 - t2));
     } else {
@@ -67,6 +68,7 @@ void run_steps(benchmark::State& state) {
     const auto n = static_cast<double>(state.iterations());
     state.counters["sumo_us"] = 1e6 * sumo / n;
     state.counters["ours_us"] = 1e6 * ours / n;
+    state.counters["actions_us"] = 1e6 * apply / n;  // part of ours_us: the lane-change commands
     state.counters["env_over_sumo"] = (sumo + ours) / sumo;
   }
 }
