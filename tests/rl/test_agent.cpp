@@ -312,3 +312,43 @@ TEST_CASE("the reference aliases: N = 40, F = 8, A = 3 and the four combinations
   CHECK(a(35) < 3);
   CHECK(agent.shape_signature().find("GraphQNetwork<N=40,F=8,A=3>") == 0);
 }
+
+TEST_CASE("target sync: soft θ' ← τθ + (1−τ)θ' every M steps, a copy for τ = 1") {
+  grl::AgentParameters p = fast_parameters(8);
+  p.random_steps = 5;
+  p.replay_start_size = 5;
+  p.target_update_interval = 7;
+  p.target_update_tau = 0.25;
+  SmallDQN agent(p);
+  auto online = agent.network().parameters();
+  auto target = agent.target_network().parameters();
+  REQUIRE(std::equal(online.begin(), online.end(), target.begin()));  // starts as a copy
+  Env env;
+  auto s = env.reset(1);
+  for (int t = 1; t <= 14; ++t) {
+    const std::vector<float> before(target.begin(), target.end());
+    const auto a = agent.act(s);
+    const auto r = env.step(a);
+    agent.observe(s, a, r.reward, env.observation(), r);
+    s = (r.done || r.truncated) ? env.reset(t + 1) : env.observation();
+    if (t % 7 != 0) {
+      CHECK(std::equal(before.begin(), before.end(), target.begin()));  // untouched between syncs
+      continue;
+    }
+    for (std::size_t i = 0; i < target.size(); i += 97) {
+      CHECK(target[i] == doctest::Approx(0.25f * online[i] + 0.75f * before[i]).epsilon(1e-6));
+    }
+  }
+  CHECK_FALSE(std::equal(online.begin(), online.end(), target.begin()));  // soft: still apart
+  grl::AgentParameters hard = p;
+  hard.target_update_tau = 1.0;
+  hard.target_update_interval = 1000;
+  SmallDQN copy_agent(hard);
+  Env env2;
+  for (std::uint64_t e = 1; copy_agent.updates() < 5; ++e) run_episode(copy_agent, env2, e, true);
+  auto o = copy_agent.network().parameters();
+  auto t = copy_agent.target_network().parameters();
+  CHECK_FALSE(std::equal(o.begin(), o.end(), t.begin()));  // trained, not yet synced
+  copy_agent.sync_target();
+  CHECK(std::equal(o.begin(), o.end(), t.begin()));
+}
