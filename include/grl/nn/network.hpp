@@ -8,6 +8,7 @@
 #include <grl/nn/concepts.hpp>
 #include <grl/nn/dense.hpp>
 #include <grl/nn/graph_conv.hpp>
+#include <grl/nn/parameter_store.hpp>
 #include <grl/nn/random.hpp>
 
 #include <cstdint>
@@ -21,7 +22,11 @@ namespace grl {
 /// Layers List bound to input width In, with one flat parameter vector (and, if trainable,
 /// one flat gradient vector of the same layout). All workspaces are sized for max_rows.
 template <int In, LayerList List, class Scalar = float, Capability Cap = Trainable>
-class BasicNetwork {
+class BasicNetwork : public ParameterStore<Scalar, Cap> {
+  using store = ParameterStore<Scalar, Cap>;
+  using store::grads_;
+  using store::params_;
+
  public:
   using chain_type = Chain<In, Scalar, Cap, List>;
   using scalar_type = Scalar;
@@ -33,18 +38,18 @@ class BasicNetwork {
 
   /// Parameters initialised as PyTorch's nn.Linear default from `seed`.
   BasicNetwork(int max_rows, std::uint64_t seed)
-      : max_rows_(max_rows), chain_(max_rows), params_(parameter_count, Scalar(0)) {
+      : store(parameter_count), max_rows_(max_rows), chain_(max_rows) {
     Rng rng(seed);
     chain_type::init_parameters(params_.data(), rng);
-    if constexpr (Cap::trainable) grads_.assign(parameter_count, Scalar(0));
   }
 
   /// A forward-only copy of a trainable network's parameters.
   template <class OtherCap>
     requires(!Cap::trainable && OtherCap::trainable)
   explicit BasicNetwork(const BasicNetwork<In, List, Scalar, OtherCap>& source)
-      : max_rows_(source.max_rows()), chain_(source.max_rows()),
-        params_(source.parameters().begin(), source.parameters().end()) {}
+      : store(parameter_count), max_rows_(source.max_rows()), chain_(source.max_rows()) {
+    this->copy_parameters_from(source.parameters());
+  }
 
   /// rows x In (row-major) -> rows x output_width; adj is needed by graph layers only.
   const Scalar* forward(const Scalar* x, int rows, const AdjacencyView<Scalar>& adj = {}) {
@@ -57,18 +62,6 @@ class BasicNetwork {
     return chain_.backward(params_.data(), grads_.data(), dy, true);
   }
 
-  std::span<Scalar> parameters() { return params_; }
-  std::span<const Scalar> parameters() const { return params_; }
-  std::span<Scalar> gradients()
-    requires Cap::trainable
-  {
-    return grads_;
-  }
-  std::span<const Scalar> gradients() const
-    requires Cap::trainable
-  {
-    return grads_;
-  }
   int max_rows() const { return max_rows_; }
   chain_type& chain() { return chain_; }
   std::string describe() const { return chain_.describe(); }
@@ -76,8 +69,6 @@ class BasicNetwork {
  private:
   int max_rows_;
   chain_type chain_;
-  std::vector<Scalar> params_;
-  std::vector<Scalar> grads_;
 };
 
 template <int In, LayerList List, class Scalar = float>

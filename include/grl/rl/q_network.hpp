@@ -9,6 +9,7 @@
 #include <grl/nn/concepts.hpp>
 #include <grl/nn/dense.hpp>
 #include <grl/nn/graph_conv.hpp>
+#include <grl/nn/parameter_store.hpp>
 #include <grl/nn/random.hpp>
 #include <grl/rl/heads.hpp>
 
@@ -58,7 +59,10 @@ concept QNetworkArchitecture = requires {
 /// @tparam Cap   Trainable (gradients, backward) or ForwardOnly (see inference_type)
 template <int N, int F, int A, class Scalar = float, QHead Head = PlainHead<A>,
           QNetworkArchitecture Arch = ReferenceArchitecture, Capability Cap = Trainable>
-class GraphQNetwork {
+class GraphQNetwork : public ParameterStore<Scalar, Cap> {
+  using store = ParameterStore<Scalar, Cap>;
+  using store::grads_;
+  using store::params_;
   static_assert(A >= 2, "GraphQNetwork: A (actions per node) must be at least 2");
   static_assert(Head::num_actions == A,
                 "GraphQNetwork: the head's number of actions differs from A");
@@ -128,7 +132,7 @@ class GraphQNetwork {
   explicit GraphQNetwork(const GraphQNetwork<N, F, A, Scalar, Head, Arch, SourceCap>& source,
                          int max_batch = -1)
       : GraphQNetwork(max_batch < 0 ? source.max_batch() : max_batch, Uninitialised{}) {
-    copy_parameters_from(source.parameters());
+    this->copy_parameters_from(source.parameters());
   }
 
   /// Q of every node of the batch's graphs (batch.size() <= max_batch()). The agent rows
@@ -210,26 +214,6 @@ class GraphQNetwork {
     encoder_.backward(p, g, d_encoder_.data(), false);
   }
 
-  std::span<Scalar> parameters() { return params_; }
-  std::span<const Scalar> parameters() const { return params_; }
-  std::span<Scalar> gradients()
-    requires Cap::trainable
-  {
-    return grads_;
-  }
-  std::span<const Scalar> gradients() const
-    requires Cap::trainable
-  {
-    return grads_;
-  }
-  /// Copies parameters of an identically shaped network (same length and order).
-  void copy_parameters_from(std::span<const Scalar> source) {
-    if (source.size() != params_.size())
-      throw std::invalid_argument("GraphQNetwork::copy_parameters_from: source has " +
-                                  std::to_string(source.size()) + " parameters, expected " +
-                                  std::to_string(params_.size()));
-    std::copy(source.begin(), source.end(), params_.begin());
-  }
 
   int max_batch() const { return max_batch_; }
 
@@ -245,19 +229,18 @@ class GraphQNetwork {
  private:
   struct Uninitialised {};
   GraphQNetwork(int max_batch, Uninitialised)
-      : max_batch_(check_max_batch(max_batch)),
+      : store(parameter_count),
+        max_batch_(check_max_batch(max_batch)),
         encoder_(max_batch * N),
         graph_conv_(max_batch * N),
         graph_fc_(max_batch * N),
         policy_(max_batch * N),
         head_(max_batch * N),
-        params_(parameter_count, Scalar(0)),
         agent_rows_(static_cast<std::size_t>(max_batch) * N, 0),
         gc_agents_(static_cast<std::size_t>(max_batch) * N * graph_conv_width, Scalar(0)),
         concat_(static_cast<std::size_t>(max_batch) * N * concat_width, Scalar(0)),
         q_(q_matrix::Zero(static_cast<Eigen::Index>(max_batch) * N, A)) {
     if constexpr (Cap::trainable) {
-      grads_.assign(parameter_count, Scalar(0));
       dq_agents_.assign(static_cast<std::size_t>(max_batch) * N * A, Scalar(0));
       d_gc_.assign(static_cast<std::size_t>(max_batch) * N * graph_conv_width, Scalar(0));
       d_graph_.assign(static_cast<std::size_t>(max_batch) * N * graph_width, Scalar(0));
@@ -282,7 +265,6 @@ class GraphQNetwork {
   graph_fc_chain graph_fc_;
   policy_chain policy_;
   head_layer head_;
-  std::vector<Scalar> params_, grads_;
   std::vector<int> agent_rows_;
   std::vector<Scalar> gc_agents_, concat_, dq_agents_, d_graph_, d_gc_, d_encoder_;
   q_matrix q_;
