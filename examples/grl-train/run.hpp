@@ -42,9 +42,12 @@ inline void prepare_new_run(const TrainConfig& cfg, const RunOptions& opts, int 
   namespace fs = std::filesystem;
   if (fs::exists(opts.out / "train.csv") && !opts.force)
     throw UsageError("'" + opts.out.string() + "' already holds a run (train.csv); use --resume " +
-                     (opts.out / "checkpoint.grl").string() + " to continue it or --force to start afresh");
+                     (opts.out / checkpoint_name).string() + " to continue it or --force to start afresh");
   fs::create_directories(opts.out);
-  fs::remove(opts.out / done_marker);
+  // A previous run's files must not outlive it: a checkpoint left here would be resumed
+  // (by scripts/sweep) against this run's logs.
+  for (const char* f : {done_marker, checkpoint_name, "train.csv", "train.jsonl", "test.csv", "test.jsonl"})
+    fs::remove(opts.out / f);
   write_json_atomic(opts.out / "config.json", to_json(cfg));
   write_json_atomic(opts.out / "meta.json", make_meta(cfg, opts.argv, sumo_version, num_av));
 }

@@ -210,7 +210,7 @@ class TrainLoop {
       log.write(row.values());
       state_.timing.io += seconds(t_io, clock::now());
       ++this_process;
-      report("train", row, e, e, start, this_process);
+      report("train", row, cfg_.episodes, e, start, this_process);
       check_finite(row);
       state_.train_done = e;
       const bool last = e == cfg_.episodes;
@@ -233,7 +233,7 @@ class TrainLoop {
       const auto t_io = clock::now();
       log.write(row.values());
       state_.timing.io += seconds(t_io, clock::now());
-      report("test", row, e, cfg_.episodes + e, start, e);
+      report("test", row, cfg_.test_episodes, cfg_.episodes + e, start, e);
       if (detail::stop_signal != 0 && e < cfg_.test_episodes) return stopped();
     }
     return -1;
@@ -338,11 +338,11 @@ class TrainLoop {
     progress_.note(buf);
   }
 
-  void report(const char* phase, const EpisodeRow& row, std::int64_t e, std::int64_t done_total,
+  void report(const char* phase, const EpisodeRow& row, std::int64_t phase_total, std::int64_t done_total,
               clock::time_point start, std::int64_t this_process) {
     const double elapsed = seconds(start, clock::now());
     steps_this_phase_ = (this_process == 1 ? 0 : steps_this_phase_) + row.steps;
-    progress_.episode(phase, e, phase[1] == 'r' ? cfg_.episodes : cfg_.test_episodes, done_total,
+    progress_.episode(phase, row.episode, phase_total, done_total,
                       row.reward, row.epsilon, row.steps,
                       elapsed > 0 ? static_cast<double>(steps_this_phase_) / elapsed : 0.0, elapsed,
                       this_process);
