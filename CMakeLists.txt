@@ -71,6 +71,9 @@ endif()
 if(GRL_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+if(GRL_TOP_LEVEL)
+  add_subdirectory(docs)  # the `docs` target (Doxygen API reference), not built by ALL
+endif()
 
 # ---- install and export -----------------------------------------------------------
 if(GRL_INSTALL)
