@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
                "SUMO ramp scenario, as in the paper"};
   std::string algo, preset, config_file, out_dir = "grl-train-out", resume;
   std::uint64_t seed = 0;
-  std::int64_t episodes = 0, test_episodes = 0, checkpoint_every = 10, stop_after = 0;
+  std::int64_t episodes = 0, test_episodes = 0, checkpoint_every = 50, stop_after = 0;
   bool print_config = false, quiet = false, force = false;
   std::vector<std::string> algos(algo_names.begin(), algo_names.end());
   std::vector<std::string> presets(preset_names.begin(), preset_names.end());

@@ -28,7 +28,7 @@ class UsageError : public std::runtime_error {
 struct RunOptions {
   std::filesystem::path out = "grl-train-out";
   std::filesystem::path resume;  ///< empty: a new run
-  std::int64_t checkpoint_every = 10;
+  std::int64_t checkpoint_every = 50;
   std::int64_t stop_after = 0;  ///< > 0: stop (with a checkpoint) after this many training episodes
   bool quiet = false;
   bool force = false;
