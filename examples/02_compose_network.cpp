@@ -11,7 +11,7 @@
 //
 // Pinning a width that does not match is a compile error naming your line. Build this file
 // with -DGRL_EXAMPLE_SHOW_MISMATCH to see it; g++ 12.2 prints these 12 lines (the
-// "required from" lines shortened here):
+// "required from" lines shortened here; library line numbers move as the headers change):
 //
 //   In file included from include/grl/nn/network.hpp:7,
 //                    from include/grl/grl.hpp:10,
@@ -19,8 +19,8 @@
 //   include/grl/nn/chain.hpp: In instantiation of 'struct grl::detail::bind_layers<32, float,
 //       grl::Trainable, grl::Dense<16, grl::ReLU, grl::WithBias, 64> >':
 //   include/grl/nn/chain.hpp:41:45:   required from 'struct grl::detail::bind_layers<8, ...>'
-//   include/grl/nn/chain.hpp:67:9:   required from 'class grl::Chain<8, ...>'
-//   include/grl/nn/network.hpp:78:14:   required from 'class grl::BasicNetwork<8, ...>'
+//   include/grl/nn/chain.hpp:76:9:   required from 'class grl::Chain<8, ...>'
+//   include/grl/nn/network.hpp:71:14:   required from 'class grl::BasicNetwork<8, ...>'
 //   examples/02_compose_network.cpp:54:36:   required from here
 //   include/grl/nn/chain.hpp:34:52: error: static assertion failed: layer composition: a
 //       layer's pinned input width differs from the previous layer's output width
@@ -30,8 +30,8 @@
 //       64>::input_width) == ((int)grl::deduced_width)) || (((int)grl::Dense<16, grl::ReLU,
 //       grl::WithBias, 64>::input_width) == 32))' evaluates to false
 //
-// Read it bottom-up: the note has the two widths (pinned 64, previous output 32); the line
-// "required from here" is yours.
+// "required from here" points at your line; the note holds the two widths (pinned 64,
+// previous output 32). tests/nn/compile_fail_width_mismatch.cpp keeps this error in place.
 
 #include <grl/grl.hpp>
 
