@@ -272,6 +272,8 @@ TEST_CASE("the checkpoint dump restores the buffer exactly and rejects damage") 
 TEST_CASE("invalid construction and actions are rejected with the value") {
   CHECK_THROWS_WITH_AS(Buffer(1), doctest::Contains("capacity 1"), std::invalid_argument);
   CHECK_THROWS_AS(Buffer(10, 0), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(Buffer(std::int64_t{1} << 50), doctest::Contains("expected at most"),
+                       std::invalid_argument);
   Buffer buf(4);
   Obs s;
   s.mask(3) = 1;

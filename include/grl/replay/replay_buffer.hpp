@@ -84,6 +84,8 @@ class ReplayBuffer {
     std::uint8_t flags;
   };
   static constexpr std::size_t bytes_per_transition = sizeof(Entry);
+  static constexpr std::int64_t max_capacity =
+      static_cast<std::int64_t>((std::int64_t{1} << 40) / sizeof(Entry));
 
   /// `capacity`: stored states (each but an episode's last carries one transition), ≥ 2.
   /// `chunk_entries`: growth step of the storage.
@@ -92,6 +94,13 @@ class ReplayBuffer {
     if (capacity < 2) {
       throw std::invalid_argument("ReplayBuffer: capacity " + std::to_string(capacity) +
                                   ", expected ≥ 2 (a transition needs two states)");
+    }
+    // A bound that keeps sizes far from overflow (1 TiB of entries); whether a capacity fits
+    // this machine's memory is the caller's check (storage only grows as entries arrive).
+    if (capacity > max_capacity) {
+      throw std::invalid_argument("ReplayBuffer: capacity " + std::to_string(capacity) +
+                                  ", expected at most " + std::to_string(max_capacity) +
+                                  " (1 TiB of " + std::to_string(sizeof(Entry)) + "-byte entries)");
     }
     if (chunk_entries < 1) {
       throw std::invalid_argument("ReplayBuffer: chunk_entries " +
