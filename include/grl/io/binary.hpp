@@ -61,6 +61,7 @@ class ByteWriter {
     const auto* p = static_cast<const std::byte*>(data);
     bytes_.insert(bytes_.end(), p, p + n);
   }
+  void reserve(std::size_t n) { bytes_.reserve(n); }
   std::span<const std::byte> bytes() const { return bytes_; }
   std::vector<std::byte>& buffer() { return bytes_; }
   std::size_t size() const { return bytes_.size(); }
@@ -139,9 +140,11 @@ inline std::vector<std::byte> read_file_bytes(const std::filesystem::path& path)
   return bytes;
 }
 
-/// Writes to `<path>.tmp`, flushes, then renames over `path`: a reader sees the old file or
-/// the new one, never a half-written one (rename is atomic on POSIX within one filesystem).
-inline void write_file_atomic(const std::filesystem::path& path, std::span<const std::byte> bytes) {
+/// Writes the pieces, in order, to `<path>.tmp`, flushes, then renames over `path`: a reader
+/// sees the old file or the new one, never a half-written one (rename is atomic on POSIX
+/// within one filesystem).
+inline void write_file_atomic(const std::filesystem::path& path,
+                              std::span<const std::span<const std::byte>> pieces) {
   std::filesystem::path tmp = path;
   tmp += ".tmp";
   {
@@ -150,12 +153,16 @@ inline void write_file_atomic(const std::filesystem::path& path, std::span<const
       throw std::runtime_error("cannot open '" + tmp.string() + "' for writing: " +
                                std::strerror(errno));
     }
-    const std::size_t written = bytes.empty() ? 0 : std::fwrite(bytes.data(), 1, bytes.size(), f);
-    const bool ok = written == bytes.size() && std::fflush(f) == 0;
+    std::size_t written = 0, total = 0;
+    for (const auto& piece : pieces) {
+      total += piece.size();
+      if (!piece.empty()) written += std::fwrite(piece.data(), 1, piece.size(), f);
+    }
+    const bool ok = written == total && std::fflush(f) == 0;
     if (std::fclose(f) != 0 || !ok) {
       std::filesystem::remove(tmp);
       throw std::runtime_error("writing '" + tmp.string() + "' failed after " +
-                               std::to_string(written) + " of " + std::to_string(bytes.size()) +
+                               std::to_string(written) + " of " + std::to_string(total) +
                                " bytes");
     }
   }
@@ -166,6 +173,10 @@ inline void write_file_atomic(const std::filesystem::path& path, std::span<const
     throw std::runtime_error("cannot rename '" + tmp.string() + "' to '" + path.string() +
                              "': " + ec.message());
   }
+}
+
+inline void write_file_atomic(const std::filesystem::path& path, std::span<const std::byte> bytes) {
+  write_file_atomic(path, std::span<const std::span<const std::byte>>(&bytes, 1));
 }
 
 }  // namespace grl::io

@@ -97,28 +97,59 @@ class CheckpointWriter {
     return sections_.back().second;
   }
 
+  /// The whole file in memory.
   std::vector<std::byte> serialise() const {
-    ByteWriter payload;
-    payload.put_string(signature_);
-    payload.put<std::uint64_t>(sections_.size());
-    for (const auto& [name, data] : sections_) {
-      payload.put_string(name);
-      payload.put<std::uint64_t>(data.size());
-      payload.append(data.bytes().data(), data.size());
-    }
-    ByteWriter out;
-    out.append(checkpoint_magic, sizeof checkpoint_magic);
-    out.put<std::uint32_t>(checkpoint_format_version);
-    out.put<std::uint32_t>(0);
-    out.put<std::uint64_t>(payload.size());
-    out.put<std::uint64_t>(fnv1a64(payload.bytes()));
-    out.append(payload.bytes().data(), payload.size());
-    return std::move(out.buffer());
+    const Layout layout(*this);
+    std::vector<std::byte> out;
+    out.reserve(layout.total);
+    for (const auto& piece : layout.pieces) out.insert(out.end(), piece.begin(), piece.end());
+    return out;
   }
 
-  void save(const std::filesystem::path& path) const { write_file_atomic(path, serialise()); }
+  /// Writes the file atomically, straight from the sections (a replay section can be
+  /// hundreds of MB: it is not copied again).
+  void save(const std::filesystem::path& path) const {
+    const Layout layout(*this);
+    write_file_atomic(path, layout.pieces);
+  }
 
  private:
+  /// The file as pieces: header, signature and section count, then per section its name and
+  /// length, then its data (a view, not a copy).
+  struct Layout {
+    ByteWriter header, lead;
+    std::vector<ByteWriter> section_heads;
+    std::vector<std::span<const std::byte>> pieces;
+    std::size_t total = 0;
+
+    explicit Layout(const CheckpointWriter& w) : section_heads(w.sections_.size()) {
+      lead.put_string(w.signature_);
+      lead.put<std::uint64_t>(w.sections_.size());
+      pieces.push_back({});  // the header, once the checksum is known
+      pieces.push_back(lead.bytes());
+      for (std::size_t i = 0; i < w.sections_.size(); ++i) {
+        const auto& [name, data] = w.sections_[i];
+        section_heads[i].put_string(name);
+        section_heads[i].put<std::uint64_t>(data.size());
+        pieces.push_back(section_heads[i].bytes());
+        pieces.push_back(data.bytes());
+      }
+      std::uint64_t length = 0;
+      std::uint64_t checksum = fnv1a64({});
+      for (std::size_t i = 1; i < pieces.size(); ++i) {
+        length += pieces[i].size();
+        checksum = fnv1a64(pieces[i], checksum);
+      }
+      header.append(checkpoint_magic, sizeof checkpoint_magic);
+      header.put<std::uint32_t>(checkpoint_format_version);
+      header.put<std::uint32_t>(0);
+      header.put<std::uint64_t>(length);
+      header.put<std::uint64_t>(checksum);
+      pieces[0] = header.bytes();
+      total = checkpoint_header_size + static_cast<std::size_t>(length);
+    }
+  };
+
   std::string signature_;
   std::vector<std::pair<std::string, ByteWriter>> sections_;
 };

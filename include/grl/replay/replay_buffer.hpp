@@ -191,7 +191,11 @@ class ReplayBuffer {
     w.put<std::int64_t>(transitions_);
     w.put<std::int64_t>(write_);
     w.put<std::uint8_t>(open_ ? 1 : 0);
-    for (std::int64_t p = 0; p < stored_; ++p) w.put(entry(p));
+    w.reserve(w.size() + static_cast<std::size_t>(stored_) * sizeof(Entry));
+    for (std::int64_t begin = 0; begin < stored_; begin += chunk_) {  // a chunk is contiguous
+      const auto n = static_cast<std::size_t>(std::min(chunk_, stored_ - begin));
+      w.append(&entry(begin), n * sizeof(Entry));
+    }
   }
   void read(io::ByteReader& r) {
     const auto capacity = r.get<std::int64_t>("replay capacity");
@@ -219,10 +223,11 @@ class ReplayBuffer {
     // Checked against the bytes present before any chunk is allocated.
     auto bytes = r.take(static_cast<std::size_t>(stored) * sizeof(Entry), "replay entries");
     clear();
-    for (std::int64_t p = 0; p < stored; ++p) {
-      ensure_allocated(p);
-      std::memcpy(&entry(p), bytes.data() + static_cast<std::size_t>(p) * sizeof(Entry),
-                  sizeof(Entry));
+    for (std::int64_t begin = 0; begin < stored; begin += chunk_) {
+      ensure_allocated(begin);
+      const auto n = static_cast<std::size_t>(std::min(chunk_, stored - begin));
+      std::memcpy(&entry(begin), bytes.data() + static_cast<std::size_t>(begin) * sizeof(Entry),
+                  n * sizeof(Entry));
     }
     stored_ = stored;
     transitions_ = transitions;
