@@ -298,8 +298,10 @@ class TrainLoop {
     if (!what) return;
     throw NonFiniteError("training episode " + std::to_string(row.episode) + " (its " +
                          std::to_string(row.steps) + " agent steps, " + std::to_string(last_updates_) +
-                         " updates): " + what + " is " + std::to_string(value) +
-                         "; stopped, the last good checkpoint is " + (out_ / checkpoint_name).string());
+                         " updates): " + what + " is " + std::to_string(value) + "; stopped, " +
+                         (std::filesystem::exists(out_ / checkpoint_name)
+                              ? "the last good checkpoint is " + (out_ / checkpoint_name).string()
+                              : std::string("no checkpoint was written before it")));
   }
 
   void checkpoint(bool with_replay) {

@@ -47,6 +47,9 @@ TEST_CASE("out-of-range hyper-parameters exit 2 with the key, the value and the 
   check_config_rejected("epsilon", R"({"epsilon": 1.5})", "epsilon");
   check_config_rejected("gamma", R"({"gamma": 2})", "gamma");
   check_config_rejected("replay_memory", R"({"replay_capacity": 1e15})", "replay_capacity");
+}
+
+TEST_CASE("negative counts exit 2, and the message carries the value and the range") {
   check_config_rejected("negative_count", R"({"random_steps": -10})", "random_steps");
   check_config_rejected("negative_warmup", R"({"scenario": {"warmup_steps": -1}})", "scenario.warmup_steps");
   // The message carries the value and the allowed range too.
@@ -131,7 +134,7 @@ void check_resume_refused(const fs::path& run, const std::string& message) {
 
 }  // namespace
 
-TEST_CASE("a truncated, corrupted or foreign checkpoint exits 3 and changes nothing") {
+TEST_CASE("a truncated or corrupted checkpoint exits 3 and changes nothing") {
   const fs::path run = interrupted_run("cli_ckpt", "dqn");
   const fs::path ckpt = run / "checkpoint.grl";
   const std::string good = slurp(ckpt);
@@ -152,24 +155,30 @@ TEST_CASE("a truncated, corrupted or foreign checkpoint exits 3 and changes noth
   write_text(ckpt, "");
   check_resume_refused(run, "truncated");
 
+  // Restored, the same checkpoint resumes fine.
+  write_text(ckpt, good);
+  const Outcome r = run_grl_train({"--resume", ckpt.string(), "--quiet"});
+  CHECK_MESSAGE(r.status == 0, r.output);
+  CHECK(fs::exists(run / "done"));
+}
+
+TEST_CASE("a checkpoint of another network or another configuration exits 3") {
+  const fs::path run = interrupted_run("cli_ckpt_foreign", "dqn");
+  const fs::path ckpt = run / "checkpoint.grl";
+  const std::string good = slurp(ckpt);
+
   // A checkpoint of another network (the dueling head) in this DQN run.
   const fs::path other = interrupted_run("cli_ckpt_other", "dueling_dqn");
   fs::copy_file(other / "checkpoint.grl", ckpt, fs::copy_options::overwrite_existing);
   check_resume_refused(run, "another shape");
 
-  // The run's config.json edited after the checkpoint was written.
+  // The run's config.json edited after the checkpoint was written: the key is named.
   write_text(ckpt, good);
-  const std::string config = slurp(run / "config.json");
-  std::string edited = config;
+  std::string edited = slurp(run / "config.json");
   edited.replace(edited.find("\"gamma\": 0.9"), 12, "\"gamma\": 0.5");
   write_text(run / "config.json", edited);
-  check_resume_refused(run, "another configuration");
-  write_text(run / "config.json", config);
-
-  // Restored, the same checkpoint resumes fine.
-  const Outcome r = run_grl_train({"--resume", ckpt.string(), "--quiet"});
-  CHECK_MESSAGE(r.status == 0, r.output);
-  CHECK(fs::exists(run / "done"));
+  check_resume_refused(run, "another configuration than " + (run / "config.json").string() +
+                                ": key 'gamma' is 0.9 in the checkpoint, 0.5 in the configuration");
 }
 
 TEST_CASE("an output directory holding a run is not overwritten without --force") {

@@ -206,3 +206,23 @@ TEST_CASE("SIGTERM ends the episode, checkpoints, and the resumed run equals the
   }
   check_same_rows(whole, part);
 }
+
+TEST_CASE("a diverging run stops with the episode and the quantity, and writes no checkpoint") {
+  const fs::path dir = fresh_dir("e2e_diverge");
+  std::string config = small_config(dir / "sumo");
+  config.replace(config.find("\"random_steps\""), 0, "\"learning_rate\": 1e30, ");
+  write_text(dir / "config.json", config);
+  const Outcome r = run_grl_train({"--config", (dir / "config.json").string(), "--out",
+                                   (dir / "run").string(), "--episodes", "4", "--checkpoint-every", "1"});
+  CAPTURE(r.output);
+  CHECK(r.status == 1);
+  CHECK(r.output.find("training episode 1 (its 300 agent steps") != std::string::npos);
+  CHECK(r.output.find("the mean loss is") != std::string::npos);
+  CHECK(r.output.find("no checkpoint was written before it") != std::string::npos);
+  // The episode's row stays on disk; the non-finite loss is an empty cell.
+  const auto lines = lines_of(slurp(dir / "run" / "train.csv"));
+  REQUIRE(lines.size() == 2);
+  CHECK(split(lines[1])[6].empty());
+  CHECK_FALSE(fs::exists(dir / "run" / "checkpoint.grl"));
+  CHECK_FALSE(fs::exists(dir / "run" / "done"));
+}
