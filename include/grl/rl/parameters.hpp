@@ -28,8 +28,10 @@ struct AgentParameters {
   // Replay.
   std::int64_t batch_size = 32;
   std::int64_t replay_capacity = 1'000'000;
-  /// Updates start once the replay holds this many transitions (paper silent).
-  std::int64_t replay_start_size = 500;
+  /// Updates start once the replay holds this many transitions. The paper is silent; the
+  /// reference's logged curves (shared/reference) show no loss before the 20000 random
+  /// steps are over, so learning starts with the ε-greedy phase.
+  std::int64_t replay_start_size = 20'000;
 
   // Schedule, counted in agent steps (one act per environment step).
   std::int64_t update_interval = 10;
