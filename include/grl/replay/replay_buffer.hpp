@@ -197,7 +197,9 @@ class ReplayBuffer {
       w.append(&entry(begin), n * sizeof(Entry));
     }
   }
-  void read(io::ByteReader& r) {
+  /// `action_limit`: actions of present slots must be below it (the agent passes its action
+  /// count: a stored action indexes a Q row at every later update).
+  void read(io::ByteReader& r, int action_limit = 256) {
     const auto capacity = r.get<std::int64_t>("replay capacity");
     if (capacity != capacity_) {
       throw io::CheckpointError(r.what() + ": replay capacity " + std::to_string(capacity) +
@@ -241,6 +243,20 @@ class ReplayBuffer {
       throw io::CheckpointError(r.what() + ": replay entries disagree with the counters (" +
                                 std::to_string(counted) + " transitions flagged, " +
                                 std::to_string(transitions) + " recorded)");
+    }
+    for (std::int64_t p = 0; p < stored_; ++p) {
+      const Entry& e = entry(p);
+      if ((e.flags & flag_has_next) == 0) continue;
+      for (int n = 0; n < N; ++n) {
+        const bool present = ((e.mask[static_cast<std::size_t>(n >> 6)] >> (n & 63)) & 1U) != 0;
+        if (present && e.actions[static_cast<std::size_t>(n)] >= action_limit) {
+          const int action = e.actions[static_cast<std::size_t>(n)];
+          clear();
+          throw io::CheckpointError(r.what() + ": replay entry " + std::to_string(p) + " holds action " +
+                                    std::to_string(action) + " for slot " + std::to_string(n) +
+                                    ", expected 0.." + std::to_string(action_limit - 1));
+        }
+      }
     }
   }
 

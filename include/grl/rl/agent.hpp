@@ -307,7 +307,7 @@ class Agent {
     r.read_exact("rng", std::span<Rng>(&rng, 1));
     if (r.has("replay")) {
       auto rr = r.section("replay");
-      replay_.read(rr);
+      replay_.read(rr, num_actions);
     }
     std::copy(online.begin(), online.end(), online_.parameters().begin());
     std::copy(target.begin(), target.end(), target_.parameters().begin());
