@@ -53,7 +53,8 @@ decltype(auto) with_policy(Algo algo, F&& f) {
     case Algo::double_dqn: return f(std::type_identity<DoubleDQNAgent<N, Fe, A>>{});
     case Algo::dueling_dqn: return f(std::type_identity<DuelingDQNAgent<N, Fe, A>>{});
     case Algo::d3qn: return f(std::type_identity<D3QNAgent<N, Fe, A>>{});
-    case Algo::rule: return f(std::type_identity<RulePolicy<N, Fe>>{});
+    case Algo::rule:
+    case Algo::rule_reference: return f(std::type_identity<RulePolicy<N, Fe>>{});
   }
   throw std::logic_error("with_policy: unhandled algorithm");
 }

@@ -40,10 +40,15 @@ class ConfigError : public std::runtime_error {
   std::string key_;
 };
 
-enum class Algo : std::uint8_t { dqn, double_dqn, dueling_dqn, d3qn, rule };
+/// rule: LC2013 AVs that know their ramp from departure (DESIGN.md's baseline);
+/// rule_reference: LC2013 AVs routed by the reference's router (the TorchGRL baseline).
+enum class Algo : std::uint8_t { dqn, double_dqn, dueling_dqn, d3qn, rule, rule_reference };
 
-inline constexpr std::array<std::string_view, 5> algo_names{"dqn", "double_dqn", "dueling_dqn",
-                                                            "d3qn", "rule"};
+inline constexpr std::array<std::string_view, 6> algo_names{"dqn", "double_dqn", "dueling_dqn",
+                                                            "d3qn", "rule", "rule_reference"};
+
+/// The baselines: SUMO steers the AVs, nothing learns.
+constexpr bool is_baseline(Algo a) { return a == Algo::rule || a == Algo::rule_reference; }
 inline constexpr std::array<std::string_view, 2> preset_names{"paper", "reference_code"};
 
 inline std::string_view to_string(Algo a) { return algo_names[static_cast<std::size_t>(a)]; }

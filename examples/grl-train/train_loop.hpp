@@ -179,11 +179,13 @@ class TrainLoop {
     detail::stop_signal = 0;
     std::signal(SIGINT, detail::on_stop_signal);
     std::signal(SIGTERM, detail::on_stop_signal);
-    const bool rule = cfg_.algo == Algo::rule;
+    const auto baseline = cfg_.algo == Algo::rule ? sumo::ControlMode::rule_based
+                                                  : sumo::ControlMode::rule_based_reference;
+    const bool rule = is_baseline(cfg_.algo);
     if (state_.phase == 0) {
-      if (const int rc = train(rule ? sumo::ControlMode::rule_based : sumo::ControlMode::rl); rc >= 0) return rc;
+      if (const int rc = train(rule ? baseline : sumo::ControlMode::rl); rc >= 0) return rc;
     }
-    if (const int rc = test(rule ? sumo::ControlMode::rule_based : sumo::ControlMode::rl_safe); rc >= 0) return rc;
+    if (const int rc = test(rule ? baseline : sumo::ControlMode::rl_safe); rc >= 0) return rc;
     finish();
     return 0;
   }

@@ -233,7 +233,8 @@ TEST_CASE("same seed and actions give identical trajectories, different seeds di
 }
 
 TEST_CASE("modes: lane-change modes per control mode, the safe RL mode runs an episode") {
-  for (ControlMode mode : {ControlMode::rl, ControlMode::rl_safe, ControlMode::rule_based}) {
+  for (ControlMode mode : {ControlMode::rl, ControlMode::rl_safe, ControlMode::rule_based,
+                           ControlMode::rule_based_reference}) {
     // One environment at a time: libsumo is one simulation per process.
     Env env(grl_test::sumo_config("episode_modes", mode));
     CHECK(env.mode() == mode);
@@ -248,7 +249,7 @@ TEST_CASE("modes: lane-change modes per control mode, the safe RL mode runs an e
     for (int i = 0; i < Env::num_nodes; ++i) {
       if (!env.slots().present(i)) continue;
       const int expected = i < Env::num_hv ? env.config().hv_lane_change_mode
-                           : mode == ControlMode::rule_based ? env.config().av_rule_lane_change_mode
+                           : grl::sumo::sumo_steers_avs(mode) ? env.config().av_rule_lane_change_mode
                                                              : 512;
       CHECK(libsumo::Vehicle::getLaneChangeMode(env.vehicle_id(i)) == expected);
     }
@@ -259,6 +260,19 @@ TEST_CASE("modes: lane-change modes per control mode, the safe RL mode runs an e
         if (!env.slots().present(i)) continue;
         const std::string ramp = "off_ramp_" + std::to_string(env.slots().ramp[static_cast<std::size_t>(i)]);
         CHECK(libsumo::Vehicle::getRoute(env.vehicle_id(i)).back() == ramp);
+        ++checked;
+      }
+      CHECK(checked > 0);
+    } else if (mode == ControlMode::rule_based_reference) {
+      // LC2013 steers; the reference router gives an AV either the through route or, once it
+      // was in lane 0 before its ramp, its own exit: never another ramp.
+      CHECK(commands == 0);
+      int checked = 0;
+      for (int i = Env::num_hv; i < Env::num_nodes; ++i) {
+        if (!env.slots().present(i)) continue;
+        const std::string own = "off_ramp_" + std::to_string(env.slots().ramp[static_cast<std::size_t>(i)]);
+        const std::string last = libsumo::Vehicle::getRoute(env.vehicle_id(i)).back();
+        CHECK((last == "highway_2" || last == own));
         ++checked;
       }
       CHECK(checked > 0);

@@ -88,7 +88,7 @@ void check_run(const std::string& algo) {
   for (const char* f : {"config.json", "meta.json", "train.csv", "train.jsonl", "test.csv",
                         "test.jsonl", "checkpoint.grl", "done"})
     CHECK_MESSAGE(fs::exists(run / f), f);
-  const bool rule = algo == "rule";
+  const bool rule = algo == "rule" || algo == "rule_reference";
   check_log(run, "train", 2, !rule, !rule);
   check_log(run, "test", 1, false, !rule);
 
@@ -143,6 +143,7 @@ TEST_CASE("end to end: double_dqn") { check_run("double_dqn"); }
 TEST_CASE("end to end: dueling_dqn") { check_run("dueling_dqn"); }
 TEST_CASE("end to end: d3qn") { check_run("d3qn"); }
 TEST_CASE("end to end: rule-based baseline") { check_run("rule"); }
+TEST_CASE("end to end: rule-based baseline with the reference router") { check_run("rule_reference"); }
 
 TEST_CASE("resume after --stop-after gives the rows of the uninterrupted run") {
   const fs::path dir = fresh_dir("e2e_resume");

@@ -11,8 +11,17 @@ namespace grl::sumo {
 enum class ControlMode : std::uint8_t {
   rl,          ///< training: AV lane changes come from the agent (lane-change mode 512)
   rl_safe,     ///< testing: agent actions, lane changes restricted for safety
-  rule_based   ///< baseline: AVs keep SUMO's LC2013 with their ramp in the route from the start
+  rule_based,  ///< baseline: AVs keep SUMO's LC2013 with their ramp in the route from the start
+  /// The reference code's baseline: AVs keep LC2013 (mode 1617) on the through route and
+  /// reach their ramp only when the reference router finds them in lane 0 of the edge
+  /// before it, as under RL; LC2013 does not know their destination.
+  rule_based_reference
 };
+
+/// True in the modes where SUMO's LC2013, not the agent, steers the AVs.
+constexpr bool sumo_steers_avs(ControlMode m) {
+  return m == ControlMode::rule_based || m == ControlMode::rule_based_reference;
+}
 
 struct RewardWeights {
   double intention = 3.0;       ///< w_I

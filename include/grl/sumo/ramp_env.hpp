@@ -118,7 +118,7 @@ class RampEnvironment {
   /// Throws std::invalid_argument for an action outside {0, 1, 2} in such a slot.
   void apply_actions(const actions_type& actions) {
     require_running("apply_actions");
-    if (config_.mode == ControlMode::rule_based) return;
+    if (sumo_steers_avs(config_.mode)) return;
     for (int i = num_hv; i < num_nodes; ++i) {
       const auto a = actions(i);
       if (slots_.present(i) && (a < 0 || a > 2)) {
@@ -338,7 +338,7 @@ class RampEnvironment {
     slots_.status[s] = SlotStatus::on_highway;
     slots_.ramp[s] = static_cast<std::int8_t>(ramp);
     const int mode = hv ? config_.hv_lane_change_mode
-                        : config_.mode == ControlMode::rule_based ? config_.av_rule_lane_change_mode
+                        : sumo_steers_avs(config_.mode) ? config_.av_rule_lane_change_mode
                                                                   : detail::lane_change_mode_rl;
     libsumo::Vehicle::setLaneChangeMode(id, mode);
     ++events_.departed;
