@@ -1,0 +1,28 @@
+# Hardening (issue 7): faults seen from outside grl-train (environment, PATH, SIGKILL) and
+# the checkpoint fuzzer's findings as regression tests. Label `hardening`.
+grl_add_doctest(hardening_checkpoint SOURCES test_checkpoint_findings.cpp LABELS hardening)
+target_include_directories(hardening_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/tests/fuzz)
+
+find_package(CLI11 CONFIG QUIET)
+find_package(nlohmann_json 3 CONFIG QUIET)
+# The same condition as examples/ uses for grl-train (examples/ is added after tests/).
+if(GRL_HAVE_SUMO AND GRL_BUILD_EXAMPLES AND TARGET CLI11::CLI11
+   AND TARGET nlohmann_json::nlohmann_json)
+  grl_add_doctest(hardening_train SOURCES test_train_faults.cpp LABELS "hardening;sumo")
+  # The program helpers of tests/train (run_grl_train, small_config, ...), read only.
+  target_include_directories(hardening_train PRIVATE ${PROJECT_SOURCE_DIR}/tests/train)
+  target_compile_definitions(hardening_train PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>")
+  add_dependencies(hardening_train grl-train)
+
+  # The config fuzzer's findings in examples/grl-train/config.hpp (owner: grl-train). They
+  # fail until config.hpp is fixed, so they are registered DISABLED: ctest lists them as
+  # "Disabled", not passed. Remove DISABLED with the fix (docs/reliability.md, "Findings").
+  add_executable(hardening_config_findings test_config_findings.cpp)
+  target_link_libraries(hardening_config_findings PRIVATE grl::grl grl_doctest_main)
+  grl_target_options(hardening_config_findings)
+  target_include_directories(hardening_config_findings PRIVATE ${PROJECT_SOURCE_DIR}/tests/train)
+  target_compile_definitions(hardening_config_findings PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>")
+  add_dependencies(hardening_config_findings grl-train)
+  doctest_discover_tests(hardening_config_findings TEST_PREFIX "hardening_config_findings:"
+    PROPERTIES LABELS hardening DISABLED TRUE WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()

@@ -1,0 +1,42 @@
+// The config fuzzer's findings in examples/grl-train/config.hpp, as grl-train sees them.
+// Registered DISABLED until config.hpp is fixed (see tests/hardening/CMakeLists.txt and
+// docs/reliability.md): each must exit 2 with a message naming the problem, never crash.
+
+#include "run_program.hpp"
+
+#include <doctest/doctest.h>
+
+#include <string>
+
+namespace {
+
+using namespace grl_test;
+
+Outcome run_with(const std::string& name, const std::string& text) {
+  const fs::path dir = fresh_dir(name);
+  write_text(dir / "config.json", text);
+  return run_grl_train({"--config", (dir / "config.json").string(), "--out", (dir / "run").string(),
+                        "--quiet"});
+}
+
+}  // namespace
+
+TEST_CASE("a number beyond double range exits 2 (json out_of_range 406 escaped: abort, status 134)") {
+  const Outcome r = run_with("finding_overflow", R"({"gamma": 1e400})");
+  CHECK_MESSAGE(r.status == 2, r.output);
+  CHECK(r.output.find("1e400") != std::string::npos);
+}
+
+TEST_CASE("an integer key given 2^63 as a float exits 2 (the cast to int64 was undefined)") {
+  const Outcome r = run_with("finding_cast", R"({"seed": 9223372036854775808.0})");
+  CHECK_MESSAGE(r.status == 2, r.output);
+  CHECK(r.output.find("'seed'") != std::string::npos);
+}
+
+TEST_CASE("deeply nested JSON exits 2 (the error message's dump() overflowed the stack: SIGSEGV)") {
+  const std::string deep = std::string(200000, '[') + std::string(200000, ']');
+  const Outcome top = run_with("finding_deep_top", deep);
+  CHECK_MESSAGE(top.status == 2, top.output.substr(0, 300));
+  const Outcome value = run_with("finding_deep_value", R"({"gamma": )" + deep + "}");
+  CHECK_MESSAGE(value.status == 2, value.output.substr(0, 300));
+}

@@ -1,0 +1,147 @@
+// grl-train under faults from its surroundings: a wrong SUMO_HOME, sumo and netconvert
+// missing from PATH, and SIGKILL in the middle of training followed by --resume.
+
+#include "run_program.hpp"
+
+#include <doctest/doctest.h>
+
+#include <signal.h>
+#include <spawn.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+using namespace grl_test;
+
+/// Sets an environment variable for its lifetime, restoring the previous value.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const std::string& value) : name_(name) {
+    if (const char* old = ::getenv(name)) old_ = old;
+    ::setenv(name, value.c_str(), 1);
+  }
+  ~ScopedEnv() {
+    if (old_) {
+      ::setenv(name_, old_->c_str(), 1);
+    } else {
+      ::unsetenv(name_);
+    }
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
+/// One short training episode and one test episode.
+std::string tiny_run_config(const fs::path& work_dir) {
+  std::string c = small_config(work_dir);
+  c.replace(c.find("\"episodes\": 2"), 13, "\"episodes\": 1");
+  return c;
+}
+
+std::vector<std::string> rows_without_wall(const fs::path& csv) {
+  std::vector<std::string> out;
+  for (const auto& l : lines_of(slurp(csv))) out.push_back(l.substr(0, l.rfind(',')));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a wrong SUMO_HOME does not matter: the run completes (schemas are never fetched)") {
+  const fs::path dir = fresh_dir("sumo_home");
+  write_text(dir / "config.json", tiny_run_config(dir / "sumo"));  // fresh: netconvert runs too
+  const ScopedEnv env("SUMO_HOME", "/nonexistent/sumo-home");
+  const Outcome r = run_grl_train({"--config", (dir / "config.json").string(), "--out",
+                                   (dir / "run").string(), "--quiet"});
+  CHECK_MESSAGE(r.status == 0, r.output);
+  CHECK(fs::exists(dir / "run" / "done"));
+  CHECK(lines_of(slurp(dir / "run" / "train.csv")).size() == 2);
+}
+
+TEST_CASE("no sumo or netconvert on PATH: a cached network runs, a fresh one exits 1 naming netconvert") {
+  const fs::path dir = fresh_dir("no_path");
+  const fs::path empty_bin = dir / "bin";
+  fs::create_directories(empty_bin);
+  write_text(dir / "config.json", tiny_run_config(dir / "sumo"));
+  {
+    // libsumo is linked in: the `sumo` program is never needed, netconvert only on a cache miss.
+    const Outcome first = run_grl_train({"--config", (dir / "config.json").string(), "--out",
+                                         (dir / "cached0").string(), "--quiet"});
+    REQUIRE_MESSAGE(first.status == 0, first.output);
+    const ScopedEnv path("PATH", empty_bin.string());
+    const Outcome cached = run_grl_train({"--config", (dir / "config.json").string(), "--out",
+                                          (dir / "cached").string(), "--quiet"});
+    CHECK_MESSAGE(cached.status == 0, cached.output);
+    CHECK(fs::exists(dir / "cached" / "done"));
+  }
+  write_text(dir / "config.json", tiny_run_config(dir / "fresh_sumo"));
+  const ScopedEnv path("PATH", empty_bin.string());
+  const Outcome r = run_grl_train({"--config", (dir / "config.json").string(), "--out",
+                                   (dir / "fresh").string(), "--quiet"});
+  CHECK(r.status == 1);
+  CHECK(r.output.find("cannot run 'netconvert'") != std::string::npos);
+  CHECK(r.output.find("not on PATH") != std::string::npos);
+  // What was written before the simulator was needed stays, and says which run failed.
+  CHECK(fs::exists(dir / "fresh" / "config.json"));
+  CHECK(fs::exists(dir / "fresh" / "meta.json"));
+  CHECK_FALSE(fs::exists(dir / "fresh" / "done"));
+}
+
+TEST_CASE("SIGKILL during training: --resume continues from the last checkpoint to the uninterrupted rows") {
+  const fs::path dir = fresh_dir("sigkill");
+  write_text(dir / "config.json", small_config(dir / "sumo"));
+  const std::vector<std::string> common{"--algo", "d3qn", "--episodes", "8", "--test-episodes", "1",
+                                        "--checkpoint-every", "1", "--quiet"};
+  std::vector<std::string> whole_args{"--config", (dir / "config.json").string(), "--out",
+                                      (dir / "whole").string()};
+  whole_args.insert(whole_args.end(), common.begin(), common.end());
+  const Outcome whole = run_grl_train(whole_args);
+  REQUIRE_MESSAGE(whole.status == 0, whole.output);
+
+  const fs::path part = dir / "part";
+  std::vector<std::string> args{GRL_TRAIN_EXE, "--config", (dir / "config.json").string(), "--out",
+                                part.string()};
+  args.insert(args.end(), common.begin(), common.end());
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  REQUIRE(::posix_spawn(&pid, GRL_TRAIN_EXE, nullptr, nullptr, argv.data(), environ) == 0);
+  // Kill once two episodes are logged: a checkpoint exists, and the kill lands in episode 3
+  // (or in the checkpoint write after episode 2: the rename keeps the previous one whole).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (lines_of(slurp(part / "train.csv")).size() < 3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  REQUIRE(::kill(pid, SIGKILL) == 0);
+  int raw = 0;
+  REQUIRE(::waitpid(pid, &raw, 0) == pid);
+  if (WIFEXITED(raw) && WEXITSTATUS(raw) == 0) {
+    MESSAGE("grl-train finished before SIGKILL arrived; nothing to resume");
+  } else {
+    REQUIRE(WIFSIGNALED(raw));
+    CHECK(WTERMSIG(raw) == SIGKILL);
+    CHECK_FALSE(fs::exists(part / "done"));
+    REQUIRE(fs::exists(part / "checkpoint.grl"));
+    const Outcome resumed = run_grl_train({"--resume", (part / "checkpoint.grl").string(), "--quiet"});
+    REQUIRE_MESSAGE(resumed.status == 0, resumed.output);
+  }
+  CHECK(fs::exists(part / "done"));
+  for (const char* stem : {"train.csv", "test.csv"}) {
+    CAPTURE(stem);
+    const auto a = rows_without_wall(dir / "whole" / stem), b = rows_without_wall(part / stem);
+    CHECK(a.size() > 1);
+    CHECK(a == b);
+  }
+}
