@@ -3,6 +3,13 @@
 grl_add_doctest(hardening_checkpoint SOURCES test_checkpoint_findings.cpp LABELS hardening)
 target_include_directories(hardening_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/tests/fuzz)
 
+if(GRL_HAVE_SUMO)
+  grl_add_doctest(hardening_simulator SOURCES test_simulator_faults.cpp LIBS grl::sumo
+    LABELS "hardening;sumo")
+  target_include_directories(hardening_simulator PRIVATE ${PROJECT_SOURCE_DIR}/tests/sumo)
+  target_compile_definitions(hardening_simulator PRIVATE GRL_HARDENING_WORK="${CMAKE_CURRENT_BINARY_DIR}/work")
+endif()
+
 find_package(CLI11 CONFIG QUIET)
 find_package(nlohmann_json 3 CONFIG QUIET)
 # The same condition as examples/ uses for grl-train (examples/ is added after tests/).

@@ -1,10 +1,13 @@
 // grl-train under faults from its surroundings: a wrong SUMO_HOME, sumo and netconvert
-// missing from PATH, and SIGKILL in the middle of training followed by --resume.
+// missing from PATH, SIGKILL in the middle of training followed by --resume, and a
+// simulator failure in the middle of a run.
 
 #include "run_program.hpp"
+#include "tamper_routes.hpp"
 
 #include <doctest/doctest.h>
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <stdlib.h>
@@ -49,6 +52,29 @@ std::string tiny_run_config(const fs::path& work_dir) {
   std::string c = small_config(work_dir);
   c.replace(c.find("\"episodes\": 2"), 13, "\"episodes\": 1");
   return c;
+}
+
+/// Starts grl-train with `args` (argv[0] first), its stdout and stderr going to `log`.
+pid_t spawn_grl_train(std::vector<std::string> args, const fs::path& log) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t io;
+  posix_spawn_file_actions_init(&io);
+  posix_spawn_file_actions_addopen(&io, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&io, 1, 2);
+  pid_t pid = 0;
+  const int rc = ::posix_spawn(&pid, GRL_TRAIN_EXE, &io, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&io);
+  REQUIRE(rc == 0);
+  return pid;
+}
+
+/// Waits (at most 60 s) until `csv` holds `rows` data rows.
+void wait_for_rows(const fs::path& csv, std::size_t rows) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (lines_of(slurp(csv)).size() < rows + 1 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
 }
 
 std::vector<std::string> rows_without_wall(const fs::path& csv) {
@@ -114,16 +140,10 @@ TEST_CASE("SIGKILL during training: --resume continues from the last checkpoint 
   std::vector<std::string> args{GRL_TRAIN_EXE, "--config", (dir / "config.json").string(), "--out",
                                 part.string()};
   args.insert(args.end(), common.begin(), common.end());
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  REQUIRE(::posix_spawn(&pid, GRL_TRAIN_EXE, nullptr, nullptr, argv.data(), environ) == 0);
+  const pid_t pid = spawn_grl_train(args, dir / "part.log");
   // Kill once two episodes are logged: a checkpoint exists, and the kill lands in episode 3
   // (or in the checkpoint write after episode 2: the rename keeps the previous one whole).
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (lines_of(slurp(part / "train.csv")).size() < 3 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  wait_for_rows(part / "train.csv", 2);
   REQUIRE(::kill(pid, SIGKILL) == 0);
   int raw = 0;
   REQUIRE(::waitpid(pid, &raw, 0) == pid);
@@ -144,4 +164,32 @@ TEST_CASE("SIGKILL during training: --resume continues from the last checkpoint 
     CHECK(a.size() > 1);
     CHECK(a == b);
   }
+}
+
+TEST_CASE("a simulator failure mid-run: exit 1 with the adapter's message, logged episodes and checkpoint stay") {
+  const fs::path dir = fresh_dir("sim_fault");
+  write_text(dir / "config.json", small_config(dir / "sumo"));
+  const fs::path out = dir / "run";
+  const pid_t pid = spawn_grl_train({GRL_TRAIN_EXE, "--config", (dir / "config.json").string(), "--out",
+                                     out.string(), "--episodes", "8", "--checkpoint-every", "1", "--quiet"},
+                                    dir / "run.log");
+  wait_for_rows(out / "train.csv", 1);
+  // Every episode reloads the scenario files: from the next reset on, 40 AVs come for 20 slots.
+  fs::path routes;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "sumo"))
+    if (e.path().filename() == "ramp.rou.xml") routes = e.path();
+  REQUIRE(!routes.empty());
+  set_flow(routes, "av_0", 30);
+  int raw = 0;
+  REQUIRE(::waitpid(pid, &raw, 0) == pid);
+  const std::string log = slurp(dir / "run.log");
+  CAPTURE(log);
+  REQUIRE(WIFEXITED(raw));
+  CHECK(WEXITSTATUS(raw) == 1);
+  CHECK(log.find("slots are taken") != std::string::npos);
+  const auto rows = lines_of(slurp(out / "train.csv")).size() - 1;
+  CHECK(rows >= 1);
+  CHECK(rows < 8);
+  CHECK(fs::exists(out / "checkpoint.grl"));
+  CHECK_FALSE(fs::exists(out / "done"));
 }
