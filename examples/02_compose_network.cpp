@@ -9,29 +9,22 @@
 //      that you derive from ReferenceArchitecture, overriding only what you change.
 // The program prints each network's layers and parameter count and checks them (exit 1).
 //
-// Pinning a width that does not match is a compile error naming your line. Build this file
-// with -DGRL_EXAMPLE_SHOW_MISMATCH to see it; g++ 12.2 prints these 12 lines (the
-// "required from" lines shortened here; library line numbers move as the headers change):
+// Pinning a width that does not match is a compile error at your line. Build this file
+// with -DGRL_EXAMPLE_SHOW_MISMATCH to see it; g++ 12.2 starts with (types shortened here;
+// library line numbers move as the headers change):
 //
-//   In file included from include/grl/nn/network.hpp:7,
-//                    from include/grl/grl.hpp:10,
-//                    from examples/02_compose_network.cpp:36:
-//   include/grl/nn/chain.hpp: In instantiation of 'struct grl::detail::bind_layers<32, float,
-//       grl::Trainable, grl::Dense<16, grl::ReLU, grl::WithBias, 64> >':
-//   include/grl/nn/chain.hpp:41:45:   required from 'struct grl::detail::bind_layers<8, ...>'
-//   include/grl/nn/chain.hpp:76:9:   required from 'class grl::Chain<8, ...>'
-//   include/grl/nn/network.hpp:71:14:   required from 'class grl::BasicNetwork<8, ...>'
-//   examples/02_compose_network.cpp:54:36:   required from here
-//   include/grl/nn/chain.hpp:34:52: error: static assertion failed: layer composition: a
-//       layer's pinned input width differs from the previous layer's output width
-//      34 |   static_assert(Spec::input_width == deduced_width || Spec::input_width == In,
-//         |                       ~~~~~~~~~~~~~~~~~~~~~~~~~~~~~^~~~~~~~~~~~~~~~~~~~~~~~~~
-//   include/grl/nn/chain.hpp:34:52: note: '((((int)grl::Dense<16, grl::ReLU, grl::WithBias,
-//       64>::input_width) == ((int)grl::deduced_width)) || (((int)grl::Dense<16, grl::ReLU,
-//       grl::WithBias, 64>::input_width) == 32))' evaluates to false
+//   examples/02_compose_network.cpp:46:85: error: template constraint failure for
+//       'template<int In, class List, class Scalar> requires (LayerList<List>) &&
+//       (ChainsFrom<List, In>) using Network = grl::BasicNetwork<In, List, Scalar, ...>'
+//      46 | using Broken = grl::Network<8, grl::Layers<grl::Dense<32>, grl::Dense<16>::from<64>>>;
+//   examples/02_compose_network.cpp:46:85: note: constraints not satisfied
+//   include/grl/nn/chain.hpp:84:73: note: the expression 'grl::detail::widths_chain<In, List>
+//       ::value [with In = 8; List = grl::Layers<grl::Dense<32, ...>, grl::Dense<16, ..., 64>>]'
+//       evaluated to 'false'
 //
-// "required from here" points at your line; the note holds the two widths (pinned 64,
-// previous output 32). tests/nn/compile_fail_width_mismatch.cpp keeps this error in place.
+// The concept grl::ChainsFrom<List, In> is checked where you name the network, so the first
+// error is your line; the note names the layers (the 64 is the pinned width, while the
+// previous layer outputs 32). tests/nn/compile_fail_width_mismatch.cpp keeps this in place.
 
 #include <grl/grl.hpp>
 

@@ -61,6 +61,28 @@ struct is_layers<Layers<Specs...>> : std::true_type {};
 template <class L>
 concept LayerList = detail::is_layers<L>::value;
 
+namespace detail {
+// The width rule of composition, evaluated without binding any layer, so that a concept
+// can report a mismatch at the user's line (bind_layers' static_assert is the backstop).
+template <class... Specs>
+constexpr bool widths_chain_from(int in) {
+  bool ok = true;
+  ((ok = ok && (Specs::input_width == deduced_width || Specs::input_width == in),
+    in = Specs::output_width),
+   ...);
+  return ok;
+}
+template <int In, class List>
+struct widths_chain : std::false_type {};
+template <int In, class... Specs>
+struct widths_chain<In, Layers<Specs...>> : std::bool_constant<widths_chain_from<Specs...>(In)> {};
+}  // namespace detail
+
+/// Layers whose pinned input widths (Dense<16>::from<64>) each equal the output width of the
+/// layer before (the first: In).
+template <class List, int In>
+concept ChainsFrom = LayerList<List> && detail::widths_chain<In, List>::value;
+
 template <int In, class Scalar, Capability Cap, LayerList List>
 class Chain;
 

@@ -72,8 +72,10 @@ class BasicNetwork : public ParameterStore<Scalar, Cap> {
 };
 
 template <int In, LayerList List, class Scalar = float>
+  requires ChainsFrom<List, In>
 using Network = BasicNetwork<In, List, Scalar, Trainable>;
 template <int In, LayerList List, class Scalar = float>
+  requires ChainsFrom<List, In>
 using InferenceNetwork = BasicNetwork<In, List, Scalar, ForwardOnly>;
 
 }  // namespace grl
