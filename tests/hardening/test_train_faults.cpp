@@ -83,6 +83,55 @@ std::vector<std::string> rows_without_wall(const fs::path& csv) {
   return out;
 }
 
+/// Runs 8 episodes (a checkpoint after each), sends `sig` once two are logged, resumes, and
+/// checks the rows against an uninterrupted run. SIGINT/SIGTERM are handled (the episode
+/// ends, a final checkpoint, exit 128 + signal); SIGKILL is not: the last checkpoint is all.
+void interrupt_and_resume(const std::string& name, int sig) {
+  const fs::path dir = fresh_dir(name);
+  write_text(dir / "config.json", small_config(dir / "sumo"));
+  const std::vector<std::string> common{"--algo", "d3qn", "--episodes", "8", "--test-episodes", "1",
+                                        "--checkpoint-every", "1", "--quiet"};
+  std::vector<std::string> whole_args{"--config", (dir / "config.json").string(), "--out",
+                                      (dir / "whole").string()};
+  whole_args.insert(whole_args.end(), common.begin(), common.end());
+  const Outcome whole = run_grl_train(whole_args);
+  REQUIRE_MESSAGE(whole.status == 0, whole.output);
+
+  const fs::path part = dir / "part";
+  std::vector<std::string> args{GRL_TRAIN_EXE, "--config", (dir / "config.json").string(), "--out",
+                                part.string()};
+  args.insert(args.end(), common.begin(), common.end());
+  const pid_t pid = spawn_grl_train(args, dir / "part.log");
+  // Two episodes logged: a checkpoint exists and the signal lands in episode 3 (or in the
+  // checkpoint write after episode 2: the rename keeps the previous file whole).
+  wait_for_rows(part / "train.csv", 2);
+  REQUIRE(::kill(pid, sig) == 0);
+  int raw = 0;
+  REQUIRE(::waitpid(pid, &raw, 0) == pid);
+  if (WIFEXITED(raw) && WEXITSTATUS(raw) == 0) {
+    MESSAGE("grl-train finished before the signal arrived; nothing to resume");
+  } else {
+    if (sig == SIGKILL) {
+      REQUIRE(WIFSIGNALED(raw));
+      CHECK(WTERMSIG(raw) == SIGKILL);
+    } else {
+      REQUIRE(WIFEXITED(raw));
+      CHECK(WEXITSTATUS(raw) == 128 + sig);
+    }
+    CHECK_FALSE(fs::exists(part / "done"));
+    REQUIRE(fs::exists(part / "checkpoint.grl"));
+    const Outcome resumed = run_grl_train({"--resume", (part / "checkpoint.grl").string(), "--quiet"});
+    REQUIRE_MESSAGE(resumed.status == 0, resumed.output);
+  }
+  CHECK(fs::exists(part / "done"));
+  for (const char* stem : {"train.csv", "test.csv"}) {
+    CAPTURE(stem);
+    const auto a = rows_without_wall(dir / "whole" / stem), b = rows_without_wall(part / stem);
+    CHECK(a.size() > 1);
+    CHECK(a == b);
+  }
+}
+
 }  // namespace
 
 TEST_CASE("a wrong SUMO_HOME does not matter: the run completes (schemas are never fetched)") {
@@ -126,44 +175,11 @@ TEST_CASE("no sumo or netconvert on PATH: a cached network runs, a fresh one exi
 }
 
 TEST_CASE("SIGKILL during training: --resume continues from the last checkpoint to the uninterrupted rows") {
-  const fs::path dir = fresh_dir("sigkill");
-  write_text(dir / "config.json", small_config(dir / "sumo"));
-  const std::vector<std::string> common{"--algo", "d3qn", "--episodes", "8", "--test-episodes", "1",
-                                        "--checkpoint-every", "1", "--quiet"};
-  std::vector<std::string> whole_args{"--config", (dir / "config.json").string(), "--out",
-                                      (dir / "whole").string()};
-  whole_args.insert(whole_args.end(), common.begin(), common.end());
-  const Outcome whole = run_grl_train(whole_args);
-  REQUIRE_MESSAGE(whole.status == 0, whole.output);
+  interrupt_and_resume("sigkill", SIGKILL);
+}
 
-  const fs::path part = dir / "part";
-  std::vector<std::string> args{GRL_TRAIN_EXE, "--config", (dir / "config.json").string(), "--out",
-                                part.string()};
-  args.insert(args.end(), common.begin(), common.end());
-  const pid_t pid = spawn_grl_train(args, dir / "part.log");
-  // Kill once two episodes are logged: a checkpoint exists, and the kill lands in episode 3
-  // (or in the checkpoint write after episode 2: the rename keeps the previous one whole).
-  wait_for_rows(part / "train.csv", 2);
-  REQUIRE(::kill(pid, SIGKILL) == 0);
-  int raw = 0;
-  REQUIRE(::waitpid(pid, &raw, 0) == pid);
-  if (WIFEXITED(raw) && WEXITSTATUS(raw) == 0) {
-    MESSAGE("grl-train finished before SIGKILL arrived; nothing to resume");
-  } else {
-    REQUIRE(WIFSIGNALED(raw));
-    CHECK(WTERMSIG(raw) == SIGKILL);
-    CHECK_FALSE(fs::exists(part / "done"));
-    REQUIRE(fs::exists(part / "checkpoint.grl"));
-    const Outcome resumed = run_grl_train({"--resume", (part / "checkpoint.grl").string(), "--quiet"});
-    REQUIRE_MESSAGE(resumed.status == 0, resumed.output);
-  }
-  CHECK(fs::exists(part / "done"));
-  for (const char* stem : {"train.csv", "test.csv"}) {
-    CAPTURE(stem);
-    const auto a = rows_without_wall(dir / "whole" / stem), b = rows_without_wall(part / stem);
-    CHECK(a.size() > 1);
-    CHECK(a == b);
-  }
+TEST_CASE("SIGINT during training: exit 130 after a final checkpoint, --resume gives the uninterrupted rows") {
+  interrupt_and_resume("sigint", SIGINT);
 }
 
 TEST_CASE("a simulator failure mid-run: exit 1 with the adapter's message, logged episodes and checkpoint stay") {
