@@ -1,4 +1,6 @@
 // The config fuzzer's findings in examples/grl-train/config.hpp, as grl-train sees them.
+// The 2^63 case is undefined behaviour that only clang's UBSan reports (gcc's
+// -fsanitize=undefined leaves out float-cast-overflow): fuzz_config catches it.
 // Registered DISABLED until config.hpp is fixed (see tests/hardening/CMakeLists.txt and
 // docs/reliability.md): each must exit 2 with a message naming the problem, never crash.
 

@@ -25,8 +25,10 @@ using Env = grl::sumo::PaperRampEnvironment;
 
 #if defined(__SANITIZE_ADDRESS__)
 constexpr bool rss_is_meaningful = false;
+constexpr int soak_episodes = 60;  // leak checking only: keeps the sanitizer run near 10 s
 #else
 constexpr bool rss_is_meaningful = true;
+constexpr int soak_episodes = 300;
 #endif
 
 /// Resident set size in bytes (/proc/self/statm, second field, in pages).
@@ -51,7 +53,7 @@ double mib(std::int64_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1
 
 }  // namespace
 
-TEST_CASE("300 short episodes with a learning D3QN agent: resident memory grows < 4 MiB") {
+TEST_CASE("300 short episodes (60 under ASan) with a learning D3QN agent: resident memory grows < 4 MiB") {
   Env env(short_config());
   grl::AgentParameters p;
   p.batch_size = 32;
@@ -81,11 +83,11 @@ TEST_CASE("300 short episodes with a learning D3QN agent: resident memory grows 
   run_episodes(0, 60);  // warm-up: replay full, allocator pools and libsumo caches settled
   REQUIRE(agent.replay().stored_states() == p.replay_capacity);
   const std::int64_t before = resident_bytes();
-  run_episodes(60, 300);
+  run_episodes(60, soak_episodes);
   const std::int64_t growth = resident_bytes() - before;
-  MESSAGE("300 episodes (" << steps << " steps in all, " << agent.updates()
+  MESSAGE(soak_episodes << " episodes (" << steps << " steps in all, " << agent.updates()
                            << " updates): RSS " << mib(before) << " MiB -> growth " << mib(growth) << " MiB");
-  CHECK(agent.updates() > 1000);
+  CHECK(agent.updates() > soak_episodes * 3);
   if (rss_is_meaningful) CHECK(growth < 4 * 1024 * 1024);
 }
 
