@@ -159,7 +159,8 @@ class ObjectReader {
       const double d = v->get<double>();
       if (!std::isfinite(d) || d != std::floor(d))
         throw bad(key, *v, "expected an integer " + range);
-      if (d < static_cast<double>(lo) || d > static_cast<double>(hi))
+      // double(INT64_MAX) rounds up to 2^63, so test against 2^63 itself before converting.
+      if (d < static_cast<double>(lo) || d > static_cast<double>(hi) || d >= 0x1p63 || d < -0x1p63)
         throw bad(key, *v, "out of range; expected an integer " + range);
       i = static_cast<std::int64_t>(d);
     } else {
@@ -417,9 +418,18 @@ inline TrainConfig make_config(const json* file, const ConfigOverrides& flags,
 
 /// Parses `text` as JSON; a syntax error becomes a ConfigError naming the position.
 inline json parse_config_text(const std::string& text, const std::string& source) {
+  // A config is a few levels deep; a deeper document is refused while parsing, before
+  // anything recursive (dump, destruction) could overflow the stack on it.
+  constexpr int max_depth = 16;
+  const json::parser_callback_t limit_depth = [&](int depth, json::parse_event_t, json&) {
+    if (depth > max_depth)
+      throw ConfigError("", source + " nests deeper than " + std::to_string(max_depth) +
+                                " levels; a grl-train config is a flat object with one nested 'scenario'");
+    return true;
+  };
   try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
+    return json::parse(text, limit_depth);
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers like 1e400
     throw ConfigError("", source + " is not valid JSON: " + e.what());
   }
 }
