@@ -21,15 +21,9 @@ if(GRL_HAVE_SUMO AND GRL_BUILD_EXAMPLES AND TARGET CLI11::CLI11
   target_compile_definitions(hardening_train PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>")
   add_dependencies(hardening_train grl-train)
 
-  # The config fuzzer's findings in examples/grl-train/config.hpp (owner: grl-train). They
-  # fail until config.hpp is fixed, so they are registered DISABLED: ctest lists them as
-  # "Disabled", not passed. Remove DISABLED with the fix (docs/reliability.md, "Findings").
-  add_executable(hardening_config_findings test_config_findings.cpp)
-  target_link_libraries(hardening_config_findings PRIVATE grl::grl grl_doctest_main)
-  grl_target_options(hardening_config_findings)
+  # The config fuzzer's findings in examples/grl-train/config.hpp (fixed in cb54ceb).
+  grl_add_doctest(hardening_config_findings SOURCES test_config_findings.cpp LABELS hardening)
   target_include_directories(hardening_config_findings PRIVATE ${PROJECT_SOURCE_DIR}/tests/train)
   target_compile_definitions(hardening_config_findings PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>")
   add_dependencies(hardening_config_findings grl-train)
-  doctest_discover_tests(hardening_config_findings TEST_PREFIX "hardening_config_findings:"
-    PROPERTIES LABELS hardening DISABLED TRUE WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()

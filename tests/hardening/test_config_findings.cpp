@@ -1,8 +1,8 @@
-// The config fuzzer's findings in examples/grl-train/config.hpp, as grl-train sees them.
-// The 2^63 case is undefined behaviour that only clang's UBSan reports (gcc's
-// -fsanitize=undefined leaves out float-cast-overflow): fuzz_config catches it.
-// Registered DISABLED until config.hpp is fixed (see tests/hardening/CMakeLists.txt and
-// docs/reliability.md): each must exit 2 with a message naming the problem, never crash.
+// The config fuzzer's findings in examples/grl-train/config.hpp (fixed in cb54ceb), as
+// grl-train sees them: each must exit 2 with a message naming the problem, never crash.
+// The 2^63 case was undefined behaviour that only clang's UBSan reports (gcc's
+// -fsanitize=undefined leaves out float-cast-overflow): its reproducer is also in the fuzz
+// corpus, which fuzz_config replays under clang.
 
 #include "run_program.hpp"
 
@@ -23,19 +23,19 @@ Outcome run_with(const std::string& name, const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("a number beyond double range exits 2 (json out_of_range 406 escaped: abort, status 134)") {
+TEST_CASE("a number beyond double range exits 2 (json out_of_range 406 used to escape: abort, status 134)") {
   const Outcome r = run_with("finding_overflow", R"({"gamma": 1e400})");
   CHECK_MESSAGE(r.status == 2, r.output);
   CHECK(r.output.find("1e400") != std::string::npos);
 }
 
-TEST_CASE("an integer key given 2^63 as a float exits 2 (the cast to int64 was undefined)") {
+TEST_CASE("an integer key given 2^63 as a float exits 2 (the cast to int64 used to be undefined)") {
   const Outcome r = run_with("finding_cast", R"({"seed": 9223372036854775808.0})");
   CHECK_MESSAGE(r.status == 2, r.output);
   CHECK(r.output.find("'seed'") != std::string::npos);
 }
 
-TEST_CASE("deeply nested JSON exits 2 (the error message's dump() overflowed the stack: SIGSEGV)") {
+TEST_CASE("deeply nested JSON exits 2 (the error message's dump() used to overflow the stack: SIGSEGV)") {
   const std::string deep = std::string(200000, '[') + std::string(200000, ']');
   const Outcome top = run_with("finding_deep_top", deep);
   CHECK_MESSAGE(top.status == 2, top.output.substr(0, 300));
