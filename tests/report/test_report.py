@@ -14,7 +14,8 @@ import sys
 COLUMNS = ["episode", "reward", "reward_intention", "reward_speed", "penalty_lane_change",
            "penalty_collision", "loss", "average_q", "steps", "own_ramp_exits", "wrong_exits",
            "collisions", "epsilon", "wall_seconds"]
-LABELS = {"dqn": "DQN", "d3qn": "D3QN", "rule": "Rule-based"}
+LABELS = {"dqn": "DQN", "d3qn": "D3QN", "rule_reference": "Rule-based (reference router)"}
+BASELINES = ("rule", "rule_reference")
 RANDOM_STEPS = 250
 EPISODES = 6
 TEST_EPISODES = 3
@@ -32,7 +33,7 @@ def make_run(directory, rng, algo):
     os.makedirs(directory)
     train, test = [], []
     for e in range(1, EPISODES + 1):
-        learning = algo != "rule" and e > 2
+        learning = algo not in BASELINES and e > 2
         train.append({c: 0 for c in COLUMNS} | {
             "episode": e, "reward": round(rng.uniform(-50, 300), 3), "steps": rng.randint(60, 140),
             "loss": round(rng.uniform(0, 2), 4) if learning else None,
@@ -59,7 +60,7 @@ def ms(values, digits=2, scale=1.0):
 def after_random(train, algo):
     # Walked by hand: the first episode whose cumulative steps exceed RANDOM_STEPS starts it;
     # the rule-based baseline has no random phase.
-    if algo == "rule":
+    if algo in BASELINES:
         return train
     cumulative = 0
     for i, r in enumerate(train):
@@ -89,7 +90,7 @@ def main():
     sweep = os.path.join(work, "sweep")
     rng = random.Random(7)
     data = {}
-    for algo, seeds in (("dqn", 3), ("d3qn", 2), ("rule", 3)):
+    for algo, seeds in (("dqn", 3), ("d3qn", 2), ("rule_reference", 3)):
         data[algo] = [make_run(os.path.join(sweep, algo, f"seed{s}"), rng, algo)
                       for s in range(1, seeds + 1)]
     # An incomplete directory without train.csv is ignored.
@@ -123,7 +124,7 @@ def main():
     t4 = table_rows(md, "Table 4")
     t6 = table_rows(md, "Table 6")
     task = table_rows(md, "Task metrics")
-    assert set(t4) == {"Algorithm", "DQN", "D3QN", "Rule-based"}, t4
+    assert set(t4) == {"Algorithm", "DQN", "D3QN", "Rule-based (reference router)"}, t4
     for algo, runs in data.items():
         label = LABELS[algo]
         train_avgs = [statistics.mean(r["reward"] for r in after_random(train, algo)) for train, _ in runs]
@@ -140,7 +141,8 @@ def main():
     assert t4["D3QN"][2] == ms(ref_avgs), t4["D3QN"]
     assert t4["DQN"][2] == "n/a", t4["DQN"]
     ref_rule = [statistics.mean(10.0 * e + seed for e in range(1, 6)) for seed in (1, 2)]
-    assert t4["Rule-based"][2] == ms(ref_rule), t4["Rule-based"]
+    # The reference logs' rule_based is the reference-router baseline.
+    assert t4["Rule-based (reference router)"][2] == ms(ref_rule), t4["Rule-based (reference router)"]
     for png in ("fig5_reward.png", "fig6_loss.png", "fig7_average_q.png"):
         assert f"]({png})" in md, png
 

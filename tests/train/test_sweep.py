@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""scripts/sweep with a stand-in for grl-train: the 15-run grid, skipping completed runs,
+"""scripts/sweep with a stand-in for grl-train: the 18-run grid (4 agents and 2 baselines x 3 seeds), skipping completed runs,
 resuming checkpointed ones, and a failing run making the sweep fail."""
 
 import os
@@ -37,7 +37,7 @@ def main():
     r = subprocess.run([sys.executable, script, "--out", sweep, "--jobs", "2", "--grl-train", fake,
                         "--", "--episodes", "2"], capture_output=True, text=True, env=env)
     assert r.returncode == 1, r  # the seed-3 runs fail
-    assert "14 runs to do, 1 already complete" in r.stdout, r.stdout
+    assert "17 runs to do, 1 already complete" in r.stdout, r.stdout
     assert not os.path.exists(os.path.join(sweep, "dqn", "seed1", "args.txt"))
     with open(os.path.join(sweep, "d3qn", "seed2", "args.txt")) as f:
         args = f.read().split()
@@ -47,11 +47,11 @@ def main():
     assert args[args.index("--algo") + 1] == "rule" and args[args.index("--seed") + 1] == "1", args
     assert os.path.exists(os.path.join(sweep, "rule", "seed1", "log.txt"))
 
-    # Again without the fault: only the five failed seed-3 runs are left.
+    # Again without the fault: only the six failed seed-3 runs are left.
     r = subprocess.run([sys.executable, script, "--out", sweep, "--grl-train", fake],
                        capture_output=True, text=True)
     assert r.returncode == 0, r
-    assert "5 runs to do, 10 already complete" in r.stdout, r.stdout
+    assert "6 runs to do, 12 already complete" in r.stdout, r.stdout
     print("sweep test: ok")
 
 
