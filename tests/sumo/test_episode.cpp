@@ -55,6 +55,7 @@ struct EpisodeLog {
   long av_speed_samples = 0;
   bool done = false;
   bool truncated = false;
+  long requested[3] = {0, 0, 0};  // actions of AVs that could act (on an edge), per action
   int penalised_changes = 0;
   double intention_abs_sum = 0.0;
 };
@@ -67,9 +68,17 @@ EpisodeLog run_episode(Env& env, std::uint64_t seed, std::uint32_t action_seed) 
   std::array<int, Env::num_nodes> last_change;
   last_change.fill(-1000000);
   for (int t = 1;; ++t) {
-    const grl::StepResult r = env.step(actions.next());
+    const auto& a = actions.next();
+    for (int i = Env::num_hv; i < Env::num_nodes; ++i)
+      if (env.slots().present(i) && env.slots().segment[static_cast<std::size_t>(i)] >= 0) ++log.requested[a(i)];
+    const grl::StepResult r = env.step(a);
     const auto& o = env.observation();
     const auto& terms = env.reward_terms();
+    // The per-AV shares add up to the step's team reward (no exit bonus by default), and
+    // only AV slots present after the step get one.
+    REQUIRE(env.agent_rewards().sum() == doctest::Approx(r.reward).epsilon(1e-9));
+    for (int i = 0; i < Env::num_nodes; ++i)
+      if (o.mask(i) == 0) REQUIRE(env.agent_rewards()(i) == 0.0);
     log.rewards.push_back(r.reward);
     log.terms.push_back(terms);
     const auto& w = cfg.weights;
@@ -119,6 +128,10 @@ void check_metrics_match_log(const Env& env, const EpisodeLog& log) {
   CHECK(m.departed_hv == Env::num_hv);
   CHECK(m.departed_av == Env::num_av);
   CHECK(m.own_ramp_exits + m.wrong_ramp_exits + m.highway_end_exits == Env::num_av);
+  // Requested actions are counted where grl steers, per action, for AVs that could act.
+  const bool steered = !grl::sumo::sumo_steers_avs(env.mode());
+  for (int k = 0; k < 3; ++k) CHECK(m.actions_requested[k] == (steered ? log.requested[k] : 0));
+  if (env.mode() != ControlMode::rl_safe) CHECK(m.commands_blocked == 0);
   CHECK(log.seen_slots.size() == static_cast<std::size_t>(Env::num_nodes));  // all 40 appeared
 }
 
@@ -242,10 +255,27 @@ TEST_CASE("modes: lane-change modes per control mode, the safe RL mode runs an e
     grl_test::RandomActions actions(4);
     grl::StepResult r;
     int commands = 0;
+    long attempts = 0;  // requests that would change the lane (not clamped at an edge of the road)
     do {
-      r = env.step(actions.next());
+      const auto& a = actions.next();
+      for (int i = Env::num_hv; i < Env::num_nodes; ++i) {
+        const auto si = static_cast<std::size_t>(i);
+        if (!env.slots().present(i) || env.slots().segment[si] < 0) continue;
+        const int lane = env.slots().lane[si];
+        attempts += (a(i) == 0 && lane < Env::num_lanes - 1) || (a(i) == 2 && lane > 0);
+      }
+      r = env.step(a);
       commands += env.commands_sent();
     } while (!r.done && !r.truncated && env.metrics().steps < 300);
+    // The safety filter drops some attempts (counted), every other mode none; when SUMO
+    // steers nothing is attempted.
+    if (mode == ControlMode::rl_safe) {
+      CHECK(env.metrics().commands_blocked > 0);
+      CHECK(commands + env.metrics().commands_blocked == attempts);
+    } else if (!grl::sumo::sumo_steers_avs(mode)) {
+      CHECK(env.metrics().commands_blocked == 0);
+      CHECK(commands == attempts);
+    }
     for (int i = 0; i < Env::num_nodes; ++i) {
       if (!env.slots().present(i)) continue;
       const int expected = i < Env::num_hv ? env.config().hv_lane_change_mode

@@ -68,6 +68,51 @@ TEST_CASE("compute_reward: four terms, weighted as configured") {
   CHECK(compute_reward(Table{}, c, 0).total == 0.0);  // no AV: no NaN from an empty mean
 }
 
+TEST_CASE("compute_agent_rewards: each AV's share by hand, shares add up to the team total") {
+  RampScenarioConfig c;
+  c.weights = RewardWeights{2.0, 0.5, 0.25, 4.0};
+  Table t;
+  put(t, 0, -1, 60.0, 1, 0, 10.0);                        // HV, in a collision below
+  put(t, av0, 0, 50.0, 0, 0, 0.5 * c.av_max_speed);       // R_I +0.75, v/vmax 0.5
+  put(t, av0 + 1, 1, 300.0, 2, 1, 1.0 * c.av_max_speed);  // R_I -0.5, v/vmax 1, lane change
+  put(t, av0 + 2, 1, 210.0, 1, -1, 0.0);                  // junction: R_I 0, v 0, collision
+  t.lane_change_penalised[static_cast<std::size_t>(av0 + 1)] = true;
+  t.collided[0] = true;
+  t.collided[static_cast<std::size_t>(av0 + 2)] = true;
+  Eigen::Array<double, Sizes::num_nodes, 1> r;
+  compute_agent_rewards(t, c, r);
+  // n = 3 AVs; the HV's collision is shared: 4 * (1/3) each.
+  const double shared = 4.0 / 3.0;
+  CHECK(r(av0) == doctest::Approx(2.0 * 0.75 + 0.5 * 0.5 / 3 - shared));
+  CHECK(r(av0 + 1) == doctest::Approx(2.0 * -0.5 + 0.5 * 1.0 / 3 - 0.25 - shared));
+  CHECK(r(av0 + 2) == doctest::Approx(-4.0 - shared));
+  CHECK(r.head(Sizes::num_hv).isZero());
+  CHECK(r.sum() == doctest::Approx(compute_reward(t, c, 2).total).epsilon(1e-12));
+
+  // The exit bonus: +b at the own ramp, -b elsewhere, for AVs that left in this step only;
+  // not part of the team total.
+  c.agent_exit_bonus = 7.0;
+  t.status[static_cast<std::size_t>(av0 + 3)] = SlotStatus::left;
+  t.exit_event[static_cast<std::size_t>(av0 + 3)] = 1;
+  t.status[static_cast<std::size_t>(av0 + 4)] = SlotStatus::left;
+  t.exit_event[static_cast<std::size_t>(av0 + 4)] = -1;
+  t.status[static_cast<std::size_t>(av0 + 5)] = SlotStatus::left;  // left earlier: no event
+  compute_agent_rewards(t, c, r);
+  CHECK(r(av0 + 3) == 7.0);
+  CHECK(r(av0 + 4) == -7.0);
+  CHECK(r(av0 + 5) == 0.0);
+  CHECK(r(av0) == doctest::Approx(2.0 * 0.75 + 0.5 * 0.5 / 3 - shared));  // the others unchanged
+  CHECK(r.sum() == doctest::Approx(compute_reward(t, c, 2).total).epsilon(1e-12));  // +7 and -7 cancel
+
+  // No AV on the highway: only exit events, no division by zero.
+  Table empty;
+  empty.status[static_cast<std::size_t>(av0)] = SlotStatus::left;
+  empty.exit_event[static_cast<std::size_t>(av0)] = 1;
+  compute_agent_rewards(empty, c, r);
+  CHECK(r(av0) == 7.0);
+  CHECK(r.allFinite());
+}
+
 TEST_CASE("build_observation: features, self-loops, AV-AV, AV-HV in range, mask") {
   RampScenarioConfig c;  // sensing range 20 m, no HV-HV edges
   Table t;

@@ -41,6 +41,8 @@ inline void validate(const RampScenarioConfig& c) {
                    c.weights.collision}) {
     require(std::isfinite(w), "weights", w, "finite reward weights");
   }
+  require(std::isfinite(c.agent_exit_bonus) && c.agent_exit_bonus >= 0.0, "agent_exit_bonus",
+          c.agent_exit_bonus, "a finite reward >= 0");
   require(c.lane_change_window >= 0, "lane_change_window", c.lane_change_window, ">= 0 steps");
   require(c.warmup_steps >= 0, "warmup_steps", c.warmup_steps, ">= 0 steps");
   require(c.horizon > 0, "horizon", c.horizon, "> 0 steps");

@@ -51,6 +51,10 @@ struct RampScenarioConfig {
   // Reward.
   RewardWeights weights{};
   int lane_change_window = 50;  ///< steps: a second change within it is penalised
+  /// Training signal only: added to an AV's own reward share (compute_agent_rewards) when it
+  /// takes its own off-ramp, subtracted when it leaves the highway elsewhere. The paper's
+  /// reward has no exit term; the team reward and every logged reward leave it out.
+  double agent_exit_bonus = 0.0;
 
   // Episode.
   int warmup_steps = 100;

@@ -64,6 +64,7 @@ class RampEnvironment {
   static constexpr int num_highway_edges = Sizes::num_highway_edges;
   using observation_type = GraphObservation<num_nodes, num_features, float>;
   using actions_type = ActionVector<num_nodes>;
+  using agent_rewards_type = Eigen::Array<double, num_nodes, 1>;
   using slot_table_type = SlotTable<Sizes>;
 
   /// Validates `config`, generates the scenario files (netconvert only on a cache miss) and
@@ -100,6 +101,7 @@ class RampEnvironment {
     }
     build_observation(slots_, config_, obs_);
     terms_ = RewardTerms{};
+    agent_rewards_.setZero();
     return obs_;
   }
   /// reset(config().seed).
@@ -133,12 +135,16 @@ class RampEnvironment {
         const auto s = static_cast<std::size_t>(slot);
         if (!slots_.present(slot) || slots_.segment[s] < 0) continue;  // never inside a junction
         const int a = actions(slot);
+        ++metrics_.actions_requested[a];
         const int lane = slots_.lane[s];
         const int target = std::clamp(lane + (a == 0 ? 1 : 0) - (a == 2 ? 1 : 0), 0, num_lanes - 1);
         if (target == lane) continue;
         if (config_.mode == ControlMode::rl_safe) {
           const int state = libsumo::Vehicle::getLaneChangeState(ids_[s], target > lane ? 1 : -1).first;
-          if ((state & (detail::lca_unknown | detail::lca_blocked)) != 0) continue;
+          if ((state & (detail::lca_unknown | detail::lca_blocked)) != 0) {
+            ++metrics_.commands_blocked;
+            continue;
+          }
         }
         libsumo::Vehicle::changeLane(ids_[s], target, config_.step_length);
         ++commands_;
@@ -175,6 +181,7 @@ class RampEnvironment {
     }
     build_observation(slots_, config_, obs_);
     terms_ = compute_reward(slots_, config_, fresh_collisions);
+    compute_agent_rewards(slots_, config_, agent_rewards_);
     ++metrics_.steps;
     metrics_.total_reward += terms_.total;
     for (int i = num_hv; i < num_nodes; ++i) {
@@ -194,6 +201,8 @@ class RampEnvironment {
   const observation_type& observation() const { return obs_; }
   /// The last step's reward terms (zero after reset).
   const RewardTerms& reward_terms() const { return terms_; }
+  /// The last step's reward split over the AV slots (compute_agent_rewards; zero after reset).
+  const agent_rewards_type& agent_rewards() const { return agent_rewards_; }
   const EpisodeMetrics& metrics() const { return metrics_; }
   const StepEvents& last_events() const { return events_; }
   /// Lane-change commands the last apply_actions() sent to libsumo.
@@ -298,6 +307,8 @@ class RampEnvironment {
     events_ = StepEvents{};
     ++sim_step_;
     slots_.lane_change_penalised.fill(false);
+    slots_.collided.fill(false);
+    slots_.exit_event.fill(0);
     // Arrivals first: an arrived vehicle can no longer be queried. The *Number getters avoid
     // building ID lists on the (most) steps without events.
     events_.arrived = libsumo::Simulation::getArrivedNumber();
@@ -306,7 +317,10 @@ class RampEnvironment {
         const int s = find_slot(id);
         if (s < 0 || !slots_.present(s)) continue;  // e.g. the end of an off-ramp
         slots_.status[static_cast<std::size_t>(s)] = SlotStatus::left;
-        if (slot_table_type::is_av(s)) ++metrics_.highway_end_exits;
+        if (slot_table_type::is_av(s)) {
+          ++metrics_.highway_end_exits;
+          slots_.exit_event[static_cast<std::size_t>(s)] = -1;
+        }
       }
     }
     if (libsumo::Simulation::getDepartedNumber() > 0) {
@@ -353,7 +367,11 @@ class RampEnvironment {
     if (r.kind == detail::Road::off_ramp && r.index < Sizes::num_ramps) {
       slots_.status[s] = SlotStatus::left;
       ++events_.exited;
-      if (slot_table_type::is_av(slot)) (r.index == slots_.ramp[s] ? metrics_.own_ramp_exits : metrics_.wrong_ramp_exits)++;
+      if (slot_table_type::is_av(slot)) {
+        const bool own = r.index == slots_.ramp[s];
+        (own ? metrics_.own_ramp_exits : metrics_.wrong_ramp_exits)++;
+        slots_.exit_event[s] = own ? 1 : -1;
+      }
       return;
     }
     const bool on_edge = r.kind == detail::Road::highway && r.index < num_highway_edges;
@@ -412,7 +430,10 @@ class RampEnvironment {
       if (s >= 0) now[static_cast<std::size_t>(s)] = true;
     }
     int fresh = 0;
-    for (std::size_t s = 0; s < now.size(); ++s) fresh += (now[s] && !colliding_[s]) ? 1 : 0;
+    for (std::size_t s = 0; s < now.size(); ++s) {
+      slots_.collided[s] = now[s] && !colliding_[s];
+      fresh += slots_.collided[s] ? 1 : 0;
+    }
     colliding_ = now;
     any_colliding_ = true;
     metrics_.collisions += fresh;
@@ -435,6 +456,7 @@ class RampEnvironment {
   double road_length_ = 0.0;
   observation_type obs_{};
   RewardTerms terms_{};
+  agent_rewards_type agent_rewards_ = agent_rewards_type::Zero();
   EpisodeMetrics metrics_{};
   StepEvents events_{};
   int hv_count_ = 0;

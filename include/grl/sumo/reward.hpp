@@ -5,6 +5,8 @@
 #include <grl/sumo/ramp_config.hpp>
 #include <grl/sumo/slot_table.hpp>
 
+#include <Eigen/Core>
+
 namespace grl::sumo {
 
 /// One step's reward terms (unweighted) and their weighted sum.
@@ -56,6 +58,45 @@ RewardTerms compute_reward(const SlotTable<Sizes>& slots, const RampScenarioConf
   t.total = w.intention * t.intention + w.average_speed * t.average_speed -
             w.lane_change * t.lane_change - w.collision * t.collision;
   return t;
+}
+
+/// The step's team reward split over the AVs present after it, so that the shares add up to
+/// RewardTerms::total (up to rounding): AV i gets
+///   w_I R_I,i + w_AS v_i / (v_max,AV n) − w_LC P_LC,i − w_C (C_i + C_other / n),
+/// n the AVs present, C_i = 1 when AV i entered a collision, C_other the other vehicles that
+/// did (HVs, AVs that already left). Every other slot gets 0, except that an AV that left the
+/// highway in this step gets ±agent_exit_bonus (+ at its own ramp; 0 by default, and no part
+/// of the team total: a training signal the paper's reward lacks). With the team reward every AV
+/// is credited with every other AV's terms; this share is what AV i's own state and action
+/// move (the per_agent reward assignment of grl-train).
+template <class Sizes, class Scalar>
+void compute_agent_rewards(const SlotTable<Sizes>& slots, const RampScenarioConfig& config,
+                           Eigen::Array<Scalar, Sizes::num_nodes, 1>& out) {
+  out.setZero();
+  int avs = 0;
+  int shared_collisions = 0;
+  for (int i = 0; i < Sizes::num_nodes; ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    const bool own = SlotTable<Sizes>::is_av(i) && slots.present(i);
+    avs += own ? 1 : 0;
+    shared_collisions += (slots.collided[si] && !own) ? 1 : 0;
+  }
+  const RewardWeights& w = config.weights;
+  const double n = avs;  // read only for present AVs, so never 0 where it divides
+  for (int i = Sizes::num_hv; i < Sizes::num_nodes; ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    if (!slots.present(i)) {
+      out(i) = static_cast<Scalar>(config.agent_exit_bonus * slots.exit_event[si]);
+      continue;
+    }
+    const double r =
+        w.intention * intention_reward(slots.ramp[si], slots.segment[si], slots.lane[si], Sizes::num_lanes,
+                                       slots.x[si], config) +
+        w.average_speed * slots.speed[si] / (config.av_max_speed * n) -
+        w.lane_change * (slots.lane_change_penalised[si] ? 1.0 : 0.0) -
+        w.collision * ((slots.collided[si] ? 1.0 : 0.0) + shared_collisions / n);
+    out(i) = static_cast<Scalar>(r);
+  }
 }
 
 }  // namespace grl::sumo

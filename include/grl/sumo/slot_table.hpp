@@ -32,6 +32,10 @@ struct SlotTable {
   std::array<std::int8_t, size> segment{};
   /// This step: the lane changed within the penalty window of the previous change.
   std::array<bool, size> lane_change_penalised{};
+  /// This step: the vehicle entered a collision (P_C counts these).
+  std::array<bool, size> collided{};
+  /// This step: +1 the AV took its own off-ramp, -1 it left the highway anywhere else, 0 neither.
+  std::array<std::int8_t, size> exit_event{};
 
   static constexpr bool is_av(int slot) { return slot >= Sizes::num_hv; }
   bool present(int slot) const { return status[static_cast<std::size_t>(slot)] == SlotStatus::on_highway; }
