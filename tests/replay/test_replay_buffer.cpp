@@ -63,8 +63,9 @@ Loaded load(const Buffer& buf, std::int64_t p) {
 }  // namespace
 
 TEST_CASE("an entry of the 40x8 buffer is at most 2 KB and exactly the packed layout") {
-  // features 1280 + adjacency 25 words + mask 1 word + reward 8 + actions 40 + flags, padded.
-  CHECK(Buffer::bytes_per_transition == 1544);
+  // features 1280 + adjacency 25 words + mask 1 word + reward 8 + per-slot rewards 160 +
+  // actions 40 + flags, padded.
+  CHECK(Buffer::bytes_per_transition == 1704);
   CHECK(Buffer::bytes_per_transition <= 2048);
   CHECK(Buffer::adjacency_words == 25);
   CHECK(Buffer::mask_words == 1);
@@ -91,6 +92,31 @@ TEST_CASE("round trip: every stored state and transition comes back exactly") {
     CHECK((l.a == stored_actions(actions[t], states[t])).all());
     CHECK(l.r == doctest::Approx(rewards[t]));
     CHECK(l.done == (t == 19 ? 1 : 0));
+  }
+}
+
+TEST_CASE("per-slot rewards: stored as float and sampled; a shared reward fills every slot") {
+  grl::Rng rng(11);
+  Buffer buf(10);
+  const Obs s0 = random_obs(rng), s1 = random_obs(rng), s2 = random_obs(rng);
+  Eigen::Array<double, N, 1> per_slot;
+  for (int n = 0; n < N; ++n) per_slot(n) = 0.5 * n - 3.0;
+  buf.push(s0, random_actions(rng), 1.25, per_slot, s1, false, false);
+  buf.push(s1, random_actions(rng), -2.5, s2, true, false);
+  Buffer::agent_rewards_type r;
+  buf.load_agent_rewards(0, r);
+  for (int n = 0; n < N; ++n) CHECK(r(n) == static_cast<float>(0.5 * n - 3.0));
+  CHECK(load(buf, 0).r == 1.25f);  // the shared reward is kept beside them
+  buf.load_agent_rewards(1, r);
+  CHECK((r == -2.5f).all());
+  // sample() fills agent_rewards with the same values.
+  grl::ReplaySample<N, F, float> sample(16);
+  grl::Rng draw(3);
+  buf.sample(draw, sample);
+  for (int i = 0; i < sample.size(); ++i) {
+    Buffer::agent_rewards_type expected;
+    buf.load_agent_rewards(sample.indices[i], expected);
+    CHECK((sample.agent_rewards[i] == expected).all());
   }
 }
 

@@ -22,8 +22,12 @@ struct Trace {
   bool operator==(const Trace&) const = default;
 };
 
+/// How the trace's agent receives its rewards: the shared one, every slot the shared one
+/// through the per-slot overload, or the shared one plus the slot's index (per slot).
+enum class Rewards { shared, per_slot_equal, per_slot_distinct };
+
 template <class Agent>
-Trace run(std::uint64_t seed, int steps) {
+Trace run(std::uint64_t seed, int steps, Rewards rewards = Rewards::shared) {
   grl::AgentParameters p = fast_parameters(seed);
   p.random_steps = 50;
   p.replay_start_size = 50;
@@ -38,7 +42,13 @@ Trace run(std::uint64_t seed, int steps) {
     for (int n = 0; n < N; ++n) t.actions.push_back(a(n));
     const auto r = env.step(a);
     const auto updates = agent.updates();
-    agent.observe(s, a, r.reward, env.observation(), r);
+    if (rewards == Rewards::shared) {
+      agent.observe(s, a, r.reward, env.observation(), r);
+    } else {
+      Eigen::Array<double, N, 1> per_slot = Eigen::Array<double, N, 1>::Constant(r.reward);
+      if (rewards == Rewards::per_slot_distinct) per_slot += Eigen::Array<double, N, 1>::LinSpaced(N, 0, N - 1);
+      agent.observe(s, a, r.reward, per_slot, env.observation(), r);
+    }
     if (agent.updates() > updates) {
       const auto stats = agent.take_episode_stats();
       t.losses.push_back(stats.mean_loss);
@@ -80,6 +90,17 @@ TEST_CASE_TEMPLATE("the same seed gives bit-identical actions, losses and weight
   CHECK(a == b);
   const Trace c = run<Agent>(6, 250);
   CHECK_FALSE(a.parameters == c.parameters);
+}
+
+TEST_CASE_TEMPLATE("per-slot rewards: the shared reward in every slot trains exactly as observe()", Agent,
+                   SmallDQN, SmallD3QN) {
+  const Trace shared = run<Agent>(5, 250);
+  CHECK(run<Agent>(5, 250, Rewards::per_slot_equal) == shared);
+  // Different per-slot rewards reach the targets: same actions until the first update,
+  // then other weights.
+  const Trace distinct = run<Agent>(5, 250, Rewards::per_slot_distinct);
+  CHECK_FALSE(distinct.parameters == shared.parameters);
+  CHECK_FALSE(distinct.losses == shared.losses);
 }
 
 TEST_CASE("the schedule: random phase, first update at replay_start_size, every k steps") {

@@ -43,16 +43,22 @@ grl::AgentParameters warm_parameters() {
 }
 
 /// Runs `steps` agent steps; returns the allocations counted while doing so.
+using SlotRewards = Eigen::Array<double, Env::num_nodes, 1>;
+
 template <class Agent>
 long steady_allocations(Agent& agent, Env& env, typename Env::observation_type& s,
-                        std::uint64_t& episode, int steps, bool count) {
+                        std::uint64_t& episode, int steps, bool count,
+                        const SlotRewards* slot_rewards = nullptr) {
   eigen_refusals = 0;
   std::optional<grl::test::AllocationGuard> guard;
   if (count) guard.emplace();
   for (int t = 0; t < steps; ++t) {
     const auto a = agent.act(s);
     const grl::StepResult r = env.step(a);
-    agent.observe(s, a, r.reward, env.observation(), r);
+    if (slot_rewards)
+      agent.observe(s, a, r.reward, *slot_rewards, env.observation(), r);
+    else
+      agent.observe(s, a, r.reward, env.observation(), r);
     if (t % 10 == 0) {
       agent.update();
       agent.sync_target();
@@ -90,4 +96,6 @@ TEST_CASE_TEMPLATE("act, observe and update allocate nothing in steady state", A
   const auto updates = agent.updates();
   CHECK(steady_allocations(agent, env, s, episode, 30, true) == 0);
   CHECK(agent.updates() - updates >= 10);  // the window did run updates
+  const SlotRewards per_slot = SlotRewards::LinSpaced(Env::num_nodes, -1.0, 1.0);
+  CHECK(steady_allocations(agent, env, s, episode, 30, true, &per_slot) == 0);  // the per-slot path
 }

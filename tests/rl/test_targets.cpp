@@ -71,6 +71,20 @@ TEST_CASE("Double DQN target: argmax from the online network, value from the tar
   CHECK(y == std::array<double, 6>{0, 1 + 0.5 * 2, 1, 0, -2, 0});
 }
 
+TEST_CASE("per-slot rewards replace the graph's shared reward in each slot's target") {
+  Tiny t;
+  const std::array<double, 6> per_slot{100, 10, 20, 100, 30, 100};  // HV/empty rows: never read
+  auto b = t.batch();
+  b.agent_rewards = per_slot;
+  std::array<double, 6> y{};
+  grl::compute_targets<grl::PlainTarget>(t.q_next_target, t.q_next_online, b, std::span<double>(y));
+  CHECK(y == std::array<double, 6>{0, 10 + 0.5 * 3, 20, 0, 30, 0});
+  const std::array<double, 4> wrong_size{};
+  b.agent_rewards = wrong_size;
+  CHECK_THROWS_WITH_AS(grl::compute_targets<grl::PlainTarget>(t.q_next_target, t.q_next_online, b, std::span<double>(y)),
+                       doctest::Contains("per slot 4"), std::invalid_argument);
+}
+
 TEST_CASE("Double DQN breaks argmax ties at the lowest action") {
   Eigen::Matrix<double, 1, 3> target(10, 20, 30), online(1, 1, 1);
   CHECK(grl::DoubleTarget::bootstrap(target, online) == 10);

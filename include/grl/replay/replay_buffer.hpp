@@ -2,8 +2,8 @@
 // Experience replay for graph observations, compact enough for 10^6 transitions of the ramp
 // scenario: each state is stored once (a transition's s' is the next stored entry of the
 // same episode), adjacency and mask are bit-packed, features are float, actions one byte.
-// For 40 nodes × 8 features an entry is 1544 bytes (features 1280, adjacency 200, mask 8,
-// reward 8, actions 40, flags), i.e. ≤ 2 KB per transition.
+// For 40 nodes × 8 features an entry is 1704 bytes (features 1280, adjacency 200, mask 8,
+// reward 8, per-slot rewards 160, actions 40, flags), i.e. ≤ 2 KB per transition.
 //
 // Storage grows in chunks as entries arrive (nothing of the capacity is allocated up front);
 // a push that opens a new chunk allocates, every other push does not, and once the ring is
@@ -27,14 +27,17 @@
 
 namespace grl {
 
-/// Preallocated output of ReplayBuffer::sample: `size()` transitions (s, a, r, s', done).
+/// Preallocated output of ReplayBuffer::sample: `size()` transitions (s, a, r, s', done);
+/// `agent_rewards[i]` holds each slot's reward (the shared r in every slot when the
+/// transition was pushed with one reward for all).
 template <int N, int F, class Scalar = float>
 struct ReplaySample {
   using observation_type = GraphObservation<N, F, Scalar>;
 
   explicit ReplaySample(int max_batch)
       : states(check(max_batch)), next_states(max_batch), actions(max_batch),
-        rewards(max_batch), done(max_batch), indices(max_batch), size_(max_batch) {}
+        rewards(max_batch), agent_rewards(max_batch), done(max_batch), indices(max_batch),
+        size_(max_batch) {}
 
   int size() const { return size_; }
   int max_size() const { return static_cast<int>(states.size()); }
@@ -50,6 +53,7 @@ struct ReplaySample {
   std::vector<observation_type> next_states;
   std::vector<ActionVector<N>> actions;
   std::vector<Scalar> rewards;
+  std::vector<Eigen::Array<Scalar, N, 1>> agent_rewards;
   std::vector<std::uint8_t> done;  ///< 1: s' is terminal (truncation is not)
   std::vector<std::int64_t> indices;
 
@@ -69,6 +73,7 @@ class ReplayBuffer {
  public:
   using observation_type = GraphObservation<N, F, Scalar>;
   using actions_type = ActionVector<N>;
+  using agent_rewards_type = Eigen::Array<Scalar, N, 1>;
   using sample_type = ReplaySample<N, F, Scalar>;
 
   static constexpr int adjacency_words = (N * N + 63) / 64;
@@ -80,6 +85,7 @@ class ReplayBuffer {
     std::array<std::uint64_t, adjacency_words> adjacency;  ///< bit k = adjacency.data()[k]
     std::array<std::uint64_t, mask_words> mask;
     double reward;
+    std::array<float, N> agent_rewards;  ///< read only when flags has flag_agent_rewards
     std::array<std::uint8_t, N> actions;
     std::uint8_t flags;
   };
@@ -116,6 +122,24 @@ class ReplayBuffer {
   /// mask 0 are not stored; others must lie in [0, 255].
   void push(const observation_type& s, const actions_type& a, double reward,
             const observation_type& s_next, bool done, bool truncated) {
+    push_impl(s, a, reward, nullptr, s_next, done, truncated);
+  }
+
+  /// As push() with a reward per slot (stored as float; read for slots with mask 1 in s).
+  /// `reward` is the shared reward the transition also keeps (e.g. their sum).
+  template <class Rewards>
+  void push(const observation_type& s, const actions_type& a, double reward, const Rewards& agent_rewards,
+            const observation_type& s_next, bool done, bool truncated) {
+    static_assert(Rewards::SizeAtCompileTime == N, "ReplayBuffer::push: one reward per slot");
+    std::array<float, N> r;
+    for (int n = 0; n < N; ++n) r[static_cast<std::size_t>(n)] = static_cast<float>(agent_rewards(n));
+    push_impl(s, a, reward, &r, s_next, done, truncated);
+  }
+
+ private:
+  void push_impl(const observation_type& s, const actions_type& a, double reward,
+                 const std::array<float, N>* agent_rewards, const observation_type& s_next, bool done,
+                 bool truncated) {
     if (!(open_ && stored_ > 0 && matches(entry(newest()), s))) write_state(s);
     Entry& e = entry(newest());
     for (int n = 0; n < N; ++n) {
@@ -126,12 +150,16 @@ class ReplayBuffer {
       e.actions[n] = s.mask(n) != 0 ? static_cast<std::uint8_t>(a(n)) : 0;
     }
     e.reward = reward;
-    e.flags = static_cast<std::uint8_t>(flag_has_next | (done ? flag_done : 0));
+    if (agent_rewards) e.agent_rewards = *agent_rewards;
+    e.flags = static_cast<std::uint8_t>(flag_has_next | (done ? flag_done : 0) |
+                                        (agent_rewards ? flag_agent_rewards : 0));
     ++transitions_;
     // Written after e is complete: if it overwrites the oldest entry, that is never e.
     write_state(s_next);
     open_ = !(done || truncated);
   }
+
+ public:
 
   /// Transitions available for sampling.
   std::int64_t size() const { return transitions_; }
@@ -157,7 +185,19 @@ class ReplayBuffer {
       } while ((entry(p).flags & flag_has_next) == 0);
       out.indices[i] = p;
       load(p, out.states[i], out.next_states[i], out.actions[i], out.rewards[i], out.done[i]);
+      load_agent_rewards(p, out.agent_rewards[i]);
     }
+  }
+
+  /// The per-slot rewards of the transition at p (each slot the shared reward when it was
+  /// pushed with one for all).
+  void load_agent_rewards(std::int64_t p, agent_rewards_type& out) const {
+    const Entry& e = entry(p);
+    if ((e.flags & flag_agent_rewards) == 0) {
+      out.setConstant(static_cast<Scalar>(e.reward));
+      return;
+    }
+    for (int n = 0; n < N; ++n) out(n) = static_cast<Scalar>(e.agent_rewards[static_cast<std::size_t>(n)]);
   }
 
   /// The transition stored at ring position p (p must carry one): for tests and tools.
@@ -263,6 +303,7 @@ class ReplayBuffer {
  private:
   static constexpr std::uint8_t flag_has_next = 1;
   static constexpr std::uint8_t flag_done = 2;
+  static constexpr std::uint8_t flag_agent_rewards = 4;
 
   std::int64_t newest() const { return (write_ + capacity_ - 1) % capacity_; }
 
@@ -336,6 +377,7 @@ class ReplayBuffer {
     pack_bits<N * N>(s.adjacency.data(), e.adjacency);
     pack_bits<N>(s.mask.data(), e.mask);
     std::memset(e.actions.data(), 0, e.actions.size());
+    e.agent_rewards.fill(0.0f);
     e.reward = 0.0;
   }
 

@@ -109,6 +109,7 @@ class Agent {
     td_mask_.assign(rows, 0);
     td_next_mask_.assign(rows, 0);
     td_targets_.assign(rows, scalar_type(0));
+    td_agent_rewards_.assign(rows, scalar_type(0));
     td_rewards_.assign(static_cast<std::size_t>(p.batch_size), scalar_type(0));
     td_done_.assign(static_cast<std::size_t>(p.batch_size), 0);
   }
@@ -143,6 +144,21 @@ class Agent {
   void observe(const observation_type& s, const actions_type& a, double reward,
                const observation_type& s_next, const StepResult& result) {
     replay_.push(s, a, reward, s_next, result.done, result.truncated);
+    after_push(reward);
+  }
+
+  /// As observe() with a reward per slot: each AV slot's target uses its own reward
+  /// (`reward`, e.g. the team total, only feeds the episode statistics).
+  template <class Rewards>
+    requires(Rewards::SizeAtCompileTime == num_nodes)
+  void observe(const observation_type& s, const actions_type& a, double reward, const Rewards& agent_rewards,
+               const observation_type& s_next, const StepResult& result) {
+    replay_.push(s, a, reward, agent_rewards, s_next, result.done, result.truncated);
+    after_push(reward);
+  }
+
+ private:
+  void after_push(double reward) {
     ++steps_;
     ++episode_steps_;
     episode_reward_ += reward;
@@ -151,6 +167,8 @@ class Agent {
     }
     if (steps_ % params_.target_update_interval == 0) sync_target();
   }
+
+ public:
 
   /// One gradient step on a batch sampled from the replay; returns its loss.
   double update() {
@@ -165,6 +183,7 @@ class Agent {
         td_actions_[r] = sample_.actions[i](n);
         td_mask_[r] = sample_.states[i].mask(n);
         td_next_mask_[r] = sample_.next_states[i].mask(n);
+        td_agent_rewards_[r] = sample_.agent_rewards[i](n);
       }
       td_rewards_[i] = sample_.rewards[i];
       td_done_[i] = sample_.done[i];
@@ -174,6 +193,7 @@ class Agent {
     td.nodes = num_nodes;
     td.actions = td_actions_;
     td.rewards = td_rewards_;
+    td.agent_rewards = td_agent_rewards_;
     td.done = td_done_;
     td.mask = td_mask_;
     td.next_mask = td_next_mask_;
@@ -385,7 +405,7 @@ class Agent {
   q_matrix dq_;
   std::vector<std::int32_t> td_actions_;
   std::vector<std::uint8_t> td_mask_, td_next_mask_, td_done_;
-  std::vector<scalar_type> td_targets_, td_rewards_;
+  std::vector<scalar_type> td_targets_, td_rewards_, td_agent_rewards_;
 
   std::int64_t steps_ = 0;
   std::int64_t updates_ = 0;

@@ -2,11 +2,12 @@
 // Per-agent TD targets and losses of the DQN family (DESIGN.md "targets"). Rows of every Q
 // matrix are b*N + n (graph b, slot n), columns the A actions. For slot i of graph b with
 // mask_i(s) = 1:
-//   y_i = r_b + γ (1 − done_b) m'_i · bootstrap_i,
+//   y_i = r_b,i + γ (1 − done_b) m'_i · bootstrap_i,
 //   PlainTarget  (Mnih et al. 2015):      bootstrap_i = max_a Q'(s')_i,a
 //   DoubleTarget (van Hasselt et al. 2016): bootstrap_i = Q'(s')_i,argmax_a Q(s')_i,a
 // where Q' is the target network and m'_i = mask_i(s') (an AV that left ends its own
-// bootstrap). Truncation (the horizon) is not `done`: it still bootstraps. The loss averages
+// bootstrap). Truncation (the horizon) is not `done`: it still bootstraps. r_b,i is the
+// graph's shared reward r_b unless a reward per slot is given (TdBatch::agent_rewards). The loss averages
 // over the slots present in s; dL/dQ is nonzero only at (present slot, taken action).
 
 #include <grl/rl/parameters.hpp>
@@ -119,6 +120,8 @@ struct TdBatch {
   int nodes = 0;
   std::span<const std::int32_t> actions;    ///< graphs*nodes, read where mask = 1
   std::span<const Scalar> rewards;          ///< graphs
+  /// graphs*nodes, or empty: a reward per slot, used instead of `rewards` when given.
+  std::span<const Scalar> agent_rewards;
   std::span<const std::uint8_t> done;       ///< graphs
   std::span<const std::uint8_t> mask;       ///< graphs*nodes: present in s
   std::span<const std::uint8_t> next_mask;  ///< graphs*nodes: present in s'
@@ -129,12 +132,14 @@ struct TdBatch {
     if (static_cast<std::size_t>(q_rows) != rows || actions.size() != rows ||
         mask.size() != rows || next_mask.size() != rows ||
         rewards.size() != static_cast<std::size_t>(graphs) ||
+        (!agent_rewards.empty() && agent_rewards.size() != rows) ||
         done.size() != static_cast<std::size_t>(graphs)) {
       throw std::invalid_argument(
           "TdBatch: sizes disagree: Q rows " + std::to_string(q_rows) + ", expected graphs*nodes = " +
           std::to_string(rows) + "; actions " + std::to_string(actions.size()) + ", masks " +
           std::to_string(mask.size()) + "/" + std::to_string(next_mask.size()) + ", rewards " +
-          std::to_string(rewards.size()) + ", done " + std::to_string(done.size()));
+          std::to_string(rewards.size()) + " (per slot " + std::to_string(agent_rewards.size()) +
+          "), done " + std::to_string(done.size()));
     }
     for (std::size_t r = 0; r < rows; ++r) {
       if (mask[r] != 0 && (actions[r] < 0 || actions[r] >= num_actions)) {
@@ -160,7 +165,7 @@ void compute_targets(const QMatrix& q_next_target, const QMatrix& q_next_online,
         targets[r] = Scalar(0);
         continue;
       }
-      Scalar y = batch.rewards[b];
+      Scalar y = batch.agent_rewards.empty() ? batch.rewards[b] : batch.agent_rewards[r];
       if (continuing != Scalar(0) && batch.next_mask[r] != 0) {
         y += batch.gamma * Rule::bootstrap(q_next_target.row(r), q_next_online.row(r));
       }
