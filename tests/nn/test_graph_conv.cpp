@@ -18,6 +18,7 @@ using grl::GraphConvLayer;
 using grl::Identity;
 using grl::NoBias;
 using grl::ReLU;
+using grl::SelfLoopAggregation;
 using grl::SparseAggregation;
 using grl::Trainable;
 using grl::WithBias;
@@ -61,7 +62,8 @@ TEST_CASE_TEMPLATE("GraphConv gradients match finite differences", L,
                    GraphConvLayer<8, 3, Identity, WithBias, DenseAggregation, double, Trainable>,
                    GraphConvLayer<8, 3, Identity, WithBias, SparseAggregation, double, Trainable>,
                    GraphConvLayer<32, 32, ReLU, WithBias, DenseAggregation, double, Trainable>,
-                   GraphConvLayer<32, 32, ReLU, WithBias, SparseAggregation, double, Trainable>) {
+                   GraphConvLayer<32, 32, ReLU, WithBias, SparseAggregation, double, Trainable>,
+                   GraphConvLayer<4, 6, ReLU, WithBias, SelfLoopAggregation, double, Trainable>) {
   constexpr int In = L::input_width;
   grl::Rng rng(5);
   grl::GraphBatch<7, In, double> batch(3, grl::AdjacencyForms::both);
@@ -142,6 +144,38 @@ TEST_CASE("dense and CSR aggregation agree on random graphs of several sizes and
     dense_and_csr_agree<40>(density, 3);
     dense_and_csr_agree<67>(density, 4);
   }
+}
+
+TEST_CASE("SelfLoopAggregation: each present node sees only itself, whatever its edges") {
+  // The same graphs with and without their edges between nodes: self-loop aggregation gives
+  // what dense aggregation gives on the edge-free graph (Â = I on present nodes, 0 elsewhere).
+  grl::Rng rng(17);
+  constexpr int N = 9, In = 4, Out = 5;
+  grl::GraphBatch<N, In, double> with_edges(2), loops_only(2);
+  for (int b = 0; b < 2; ++b) {
+    auto obs = grl::test::random_observation<N, In, double>(rng, 0.6, 0.3);
+    with_edges.set_graph(b, obs);
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j)
+        if (i != j) obs.adjacency(i, j) = 0;
+    loops_only.set_graph(b, obs);
+  }
+  std::vector<double> p(GraphConvLayer<In, Out, Identity, WithBias, DenseAggregation, double, Trainable>::parameter_count);
+  for (auto& v : p) v = rng.uniform(-1, 1);
+  GraphConvLayer<In, Out, Identity, WithBias, SelfLoopAggregation, double, Trainable> self(2 * N);
+  GraphConvLayer<In, Out, Identity, WithBias, DenseAggregation, double, Trainable> dense(2 * N);
+  const double* y_self = self.forward(p.data(), with_edges.features_data(), 2 * N, with_edges.adjacency());
+  const double* y_dense = dense.forward(p.data(), loops_only.features_data(), 2 * N, loops_only.adjacency());
+  int empty_rows = 0;
+  for (int r = 0; r < 2 * N; ++r) {
+    const bool present = with_edges.adjacency().dense_block(r / N)[(r % N) * N + r % N] != 0.0;
+    empty_rows += present ? 0 : 1;
+    for (int c = 0; c < Out; ++c) {
+      CHECK(y_self[r * Out + c] == doctest::Approx(y_dense[r * Out + c]).epsilon(1e-14));
+      if (!present) CHECK(self.aggregated()[r * In + c % In] == 0.0);  // no input, only the bias
+    }
+  }
+  CHECK(empty_rows > 0);  // the case of absent nodes was exercised
 }
 
 TEST_CASE("GraphConv rejects rows that do not match the graphs, or a missing form") {

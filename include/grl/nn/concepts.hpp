@@ -44,8 +44,14 @@ struct DenseAggregation {
 struct SparseAggregation {
   static constexpr const char* name = "csr";
 };
+/// Â replaced by the identity on the nodes present (those with a self-loop, Â_ii != 0): each
+/// node sees only itself. The graph-blind ablation of a network; reads the dense form.
+struct SelfLoopAggregation {
+  static constexpr const char* name = "self_loops";
+};
 template <class A>
-concept AggregationPolicy = std::same_as<A, DenseAggregation> || std::same_as<A, SparseAggregation>;
+concept AggregationPolicy = std::same_as<A, DenseAggregation> || std::same_as<A, SparseAggregation> ||
+                            std::same_as<A, SelfLoopAggregation>;
 
 // ---- activation ---------------------------------------------------------------------
 /// An activation is applied elementwise; its derivative must be computable from the

@@ -30,6 +30,7 @@ class GraphConvLayer {
   static constexpr int output_width = Out;
   static constexpr bool has_bias = BiasP::enabled;
   static constexpr bool sparse = std::is_same_v<Agg, SparseAggregation>;
+  static constexpr bool self_loops_only = std::is_same_v<Agg, SelfLoopAggregation>;
   static constexpr std::size_t weight_count = static_cast<std::size_t>(In) * Out;
   static constexpr std::size_t parameter_count = weight_count + (has_bias ? Out : 0);
   using scalar_type = Scalar;
@@ -64,6 +65,8 @@ class GraphConvLayer {
       if constexpr (sparse) {
         const CsrView<Scalar> a = adj.csr_block(b);
         kernels::csr_gather<In>(n, a.row_ptr, a.col, a.val, xb, In, hb, In);
+      } else if constexpr (self_loops_only) {
+        present_rows(adj.dense_block(b), n, xb, hb);
       } else {
         // Â is column-major: element (m, t) at t*n + m.
         kernels::gemm<In>(n, n, adj.dense_block(b), 1, n, xb, In, hb, In, false);
@@ -96,6 +99,8 @@ class GraphConvLayer {
         const CsrView<Scalar> a = adj_.csr_block(b);
         kernels::set_zero<In>(n, dxb, In);
         kernels::csr_scatter_transposed<In>(n, a.row_ptr, a.col, a.val, dhb, In, dxb, In);
+      } else if constexpr (self_loops_only) {
+        present_rows(adj_.dense_block(b), n, dhb, dxb);  // the identity on present rows is symmetric
       } else {
         // Âᵀ: element (m, t) is Â(t, m), at m*n + t in column-major storage.
         kernels::gemm<In>(n, n, adj_.dense_block(b), n, 1, dhb, In, dxb, In, false);
@@ -124,6 +129,17 @@ class GraphConvLayer {
                                   (sparse ? "CSR" : "dense") + " form, which this layer (" +
                                   Agg::name + ") reads: build the GraphBatch with AdjacencyForms::" +
                                   (sparse ? "csr" : "dense") + " or ::both");
+  }
+
+  /// out_m = in_m where Â_mm != 0 (node m present), else 0; Â column-major n x n.
+  static void present_rows(const Scalar* a_hat, int n, const Scalar* in, Scalar* out) {
+    for (int m = 0; m < n; ++m) {
+      const bool present = a_hat[static_cast<std::ptrdiff_t>(m) * n + m] != Scalar(0);
+      for (int c = 0; c < In; ++c) {
+        const auto k = static_cast<std::ptrdiff_t>(m) * In + c;
+        out[k] = present ? in[k] : Scalar(0);
+      }
+    }
   }
 
   int max_rows_;

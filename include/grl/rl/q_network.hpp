@@ -38,6 +38,14 @@ struct ReferenceArchitecture {
   using policy = Layers<Dense<32>, Dense<32>>;
 };
 
+/// The graph-blind ablation of the reference network: the same blocks and widths, but the
+/// graph convolution aggregates each node with itself only (SelfLoopAggregation), so no
+/// information flows along the edges. Comparing it with ReferenceArchitecture measures what
+/// the graph contributes.
+struct SelfLoopArchitecture : ReferenceArchitecture {
+  using graph_conv = GraphConv<32, ReLU, NoBias, SelfLoopAggregation>;
+};
+
 template <class T>
 concept QNetworkArchitecture = requires {
   typename T::encoder;
