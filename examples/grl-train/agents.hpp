@@ -1,13 +1,17 @@
 #pragma once
 // The one place where an --algo name becomes a compile-time type: the four agents of the
-// paper (grl/rl/agents.hpp) for the environment's shape, and the rule-based baseline as a
-// policy with the agent's interface, so that it runs through the same loop and logs.
+// paper (grl/rl/agents.hpp) for the environment's shape, and the baselines as policies with
+// the agent's interface, so that they run through the same loop and logs.
 
 #include "config.hpp"
 
 #include <grl/io/checkpoint.hpp>
 #include <grl/rl/agent.hpp>
 #include <grl/rl/agents.hpp>
+#include <grl/nn/random.hpp>
+
+#include <cstdint>
+#include <span>
 
 #include <string>
 #include <type_traits>
@@ -15,48 +19,122 @@
 
 namespace grl::train {
 
-/// The baseline: SUMO's LC2013 steers the AVs (the environment runs in rule_based mode and
-/// ignores actions), so the policy acts "straight", learns nothing and checkpoints nothing.
+/// What the baselines share: the agent's interface without learning. `observe` only counts.
 template <int N, int F>
-class RulePolicy {
+class BaselinePolicy {
  public:
   using observation_type = GraphObservation<N, F, float>;
   using actions_type = ActionVector<N>;
 
-  explicit RulePolicy(const AgentParameters& /*unused: nothing to learn*/) {}
-
-  actions_type act(const observation_type& /*s*/, bool /*explore*/ = true) {
-    return actions_type::Ones();
-  }
   void observe(const observation_type&, const actions_type&, double reward,
                const observation_type&, const StepResult&) {
     ++stats_.steps;
     stats_.total_reward += reward;
   }
+  template <class Rewards>
+  void observe(const observation_type& s, const actions_type& a, double reward, const Rewards& /*per slot*/,
+               const observation_type& s_next, const StepResult& result) {
+    observe(s, a, reward, s_next, result);
+  }
   EpisodeStats take_episode_stats() { return std::exchange(stats_, EpisodeStats{}); }
   double epsilon() const { return 0.0; }
-  std::string shape_signature() const { return "rule_based"; }
-  void write_checkpoint(io::CheckpointWriter&, bool /*with_replay*/) const {}
-  void read_checkpoint(const io::CheckpointReader& r) { r.require_shape(shape_signature()); }
 
  private:
   EpisodeStats stats_;
 };
 
-/// Calls `f(std::type_identity<Policy>{})` with the policy type of `algo` for environment
-/// `Env`, returning what `f` returns.
-template <class Env, class F>
-decltype(auto) with_policy(Algo algo, F&& f) {
+/// The rule-based baselines: SUMO's LC2013 steers the AVs (the environment runs in a
+/// rule_based mode and ignores actions), so the policy acts "straight" and checkpoints nothing.
+template <int N, int F>
+class RulePolicy : public BaselinePolicy<N, F> {
+ public:
+  using typename BaselinePolicy<N, F>::observation_type;
+  using typename BaselinePolicy<N, F>::actions_type;
+
+  explicit RulePolicy(const AgentParameters& /*unused: nothing to learn*/) {}
+  actions_type act(const observation_type& /*s*/, bool /*explore*/ = true) { return actions_type::Ones(); }
+  std::string shape_signature() const { return "rule_based"; }
+  void write_checkpoint(io::CheckpointWriter&, bool /*with_replay*/) const {}
+  void read_checkpoint(const io::CheckpointReader& r) { r.require_shape(shape_signature()); }
+};
+
+/// Every present AV requests "right" (action 2) every step: the fixed policy the reference
+/// code runs once its random warm-up is over, whatever its network has learnt.
+template <int N, int F>
+class AlwaysRightPolicy : public BaselinePolicy<N, F> {
+ public:
+  using typename BaselinePolicy<N, F>::observation_type;
+  using typename BaselinePolicy<N, F>::actions_type;
+
+  explicit AlwaysRightPolicy(const AgentParameters& /*unused: nothing to learn*/) {}
+  actions_type act(const observation_type& s, bool /*explore*/ = true) {
+    actions_type a = actions_type::Ones();
+    for (int n = 0; n < N; ++n)
+      if (s.mask(n) != 0) a(n) = 2;
+    return a;
+  }
+  std::string shape_signature() const { return "always_right"; }
+  void write_checkpoint(io::CheckpointWriter&, bool /*with_replay*/) const {}
+  void read_checkpoint(const io::CheckpointReader& r) { r.require_shape(shape_signature()); }
+};
+
+/// Uniform random actions for every present AV every step (the agents' random phase, for
+/// ever). Its stream is seeded from the run seed and checkpointed, so --resume is exact.
+template <int N, int F>
+class RandomPolicy : public BaselinePolicy<N, F> {
+ public:
+  using typename BaselinePolicy<N, F>::observation_type;
+  using typename BaselinePolicy<N, F>::actions_type;
+
+  explicit RandomPolicy(const AgentParameters& p) : rng_(p.seed ^ 0x7a2d0f5e3c1b9a87ULL) {}
+  actions_type act(const observation_type& s, bool /*explore*/ = true) {
+    actions_type a = actions_type::Ones();
+    for (int n = 0; n < N; ++n)
+      if (s.mask(n) != 0) a(n) = static_cast<std::int32_t>(rng_.below(3));
+    return a;
+  }
+  std::string shape_signature() const { return "random"; }
+  void write_checkpoint(io::CheckpointWriter& w, bool /*with_replay*/) const { w.section("rng").put(rng_); }
+  void read_checkpoint(const io::CheckpointReader& r) {
+    r.require_shape(shape_signature());
+    Rng rng;
+    r.read_exact("rng", std::span<Rng>(&rng, 1));
+    rng_ = rng;
+  }
+
+ private:
+  Rng rng_;
+};
+
+/// Calls `f(std::type_identity<Agent>{})` with the agent type of `algo` (one of the four) on
+/// the network architecture `Arch`.
+template <class Env, class Arch, class F>
+decltype(auto) with_agent(Algo algo, F&& f) {
   constexpr int N = Env::num_nodes, Fe = Env::num_features, A = Env::num_actions;
   switch (algo) {
-    case Algo::dqn: return f(std::type_identity<DQNAgent<N, Fe, A>>{});
-    case Algo::double_dqn: return f(std::type_identity<DoubleDQNAgent<N, Fe, A>>{});
-    case Algo::dueling_dqn: return f(std::type_identity<DuelingDQNAgent<N, Fe, A>>{});
-    case Algo::d3qn: return f(std::type_identity<D3QNAgent<N, Fe, A>>{});
+    case Algo::dqn: return f(std::type_identity<DQNAgent<N, Fe, A, float, Arch>>{});
+    case Algo::double_dqn: return f(std::type_identity<DoubleDQNAgent<N, Fe, A, float, Arch>>{});
+    case Algo::dueling_dqn: return f(std::type_identity<DuelingDQNAgent<N, Fe, A, float, Arch>>{});
+    case Algo::d3qn: return f(std::type_identity<D3QNAgent<N, Fe, A, float, Arch>>{});
+    default: break;
+  }
+  throw std::logic_error("with_agent: " + std::string(to_string(algo)) + " is not an agent");
+}
+
+/// Calls `f(std::type_identity<Policy>{})` with the policy type of `algo` for environment
+/// `Env` (the agents on the network `arch` names), returning what `f` returns.
+template <class Env, class F>
+decltype(auto) with_policy(Algo algo, NetworkArchitecture arch, F&& f) {
+  constexpr int N = Env::num_nodes, Fe = Env::num_features;
+  switch (algo) {
     case Algo::rule:
     case Algo::rule_reference: return f(std::type_identity<RulePolicy<N, Fe>>{});
+    case Algo::always_right: return f(std::type_identity<AlwaysRightPolicy<N, Fe>>{});
+    case Algo::random: return f(std::type_identity<RandomPolicy<N, Fe>>{});
+    default: break;
   }
-  throw std::logic_error("with_policy: unhandled algorithm");
+  if (arch == NetworkArchitecture::self_loops) return with_agent<Env, SelfLoopArchitecture>(algo, std::forward<F>(f));
+  return with_agent<Env, ReferenceArchitecture>(algo, std::forward<F>(f));
 }
 
 }  // namespace grl::train

@@ -40,16 +40,33 @@ class ConfigError : public std::runtime_error {
   std::string key_;
 };
 
-/// rule: LC2013 AVs that know their ramp from departure (DESIGN.md's baseline);
-/// rule_reference: LC2013 AVs routed by the reference's router (the TorchGRL baseline).
-enum class Algo : std::uint8_t { dqn, double_dqn, dueling_dqn, d3qn, rule, rule_reference };
+/// The four agents, then the baselines that learn nothing. rule: LC2013 AVs that know their
+/// ramp from departure; rule_reference: LC2013 AVs routed by the reference's router (the
+/// TorchGRL baseline); always_right: every AV requests "right" every step (what the
+/// reference code's AVs effectively do); random: uniform random actions every step.
+enum class Algo : std::uint8_t { dqn, double_dqn, dueling_dqn, d3qn, rule, rule_reference, always_right, random };
 
-inline constexpr std::array<std::string_view, 6> algo_names{"dqn", "double_dqn", "dueling_dqn",
-                                                            "d3qn", "rule", "rule_reference"};
+inline constexpr std::array<std::string_view, 8> algo_names{
+    "dqn", "double_dqn", "dueling_dqn", "d3qn", "rule", "rule_reference", "always_right", "random"};
 
-/// The baselines: SUMO steers the AVs, nothing learns.
-constexpr bool is_baseline(Algo a) { return a == Algo::rule || a == Algo::rule_reference; }
-inline constexpr std::array<std::string_view, 2> preset_names{"paper", "reference_code"};
+/// The baselines: nothing learns, no checkpointed network.
+constexpr bool is_baseline(Algo a) { return a >= Algo::rule; }
+/// The baselines in which SUMO's LC2013, not grl, steers the AVs (actions are ignored).
+constexpr bool sumo_steers(Algo a) { return a == Algo::rule || a == Algo::rule_reference; }
+inline constexpr std::array<std::string_view, 3> preset_names{"paper", "reference_code", "tuned"};
+
+/// Who steers the AVs in a phase where grl does (the agents, always_right, random).
+inline constexpr std::array<std::string_view, 2> control_mode_names{"rl", "rl_safe"};
+
+/// Which reward an AV's TD target uses: the team reward (the paper's: every AV is credited
+/// with the whole step's reward) or its own share of it (sumo::compute_agent_rewards).
+enum class RewardAssignment : std::uint8_t { team, per_agent };
+inline constexpr std::array<std::string_view, 2> reward_assignment_names{"team", "per_agent"};
+
+/// The agents' network: the paper's (ReferenceArchitecture) or its graph-blind ablation
+/// (SelfLoopArchitecture: the GCN sees only self-loops).
+enum class NetworkArchitecture : std::uint8_t { reference, self_loops };
+inline constexpr std::array<std::string_view, 2> architecture_names{"reference", "self_loops"};
 
 inline std::string_view to_string(Algo a) { return algo_names[static_cast<std::size_t>(a)]; }
 
@@ -67,6 +84,12 @@ struct TrainConfig {
   sumo::RampScenarioConfig scenario{};
   std::int64_t episodes = 150;
   std::int64_t test_episodes = 10;
+  /// Control of the AVs while training and testing (ignored by rule / rule_reference, whose
+  /// AVs SUMO steers): the paper trains without and tests with the safety filter.
+  sumo::ControlMode train_mode = sumo::ControlMode::rl;
+  sumo::ControlMode test_mode = sumo::ControlMode::rl_safe;
+  RewardAssignment reward_assignment = RewardAssignment::team;
+  NetworkArchitecture architecture = NetworkArchitecture::reference;
   /// The run's seed: the agent's streams and every episode's SUMO seed derive from it.
   std::uint64_t seed = 1;
 };
@@ -266,6 +289,7 @@ inline void read_scenario(const json& obj, sumo::RampScenarioConfig& s) {
     wr.number("collision", s.weights.collision, 0.0, inf);
     wr.finish();
   }
+  r.number("agent_exit_bonus", s.agent_exit_bonus, 0.0, inf);
   r.integer("lane_change_window", s.lane_change_window, 0, 1'000'000);
   r.integer("warmup_steps", s.warmup_steps, 0, 1'000'000);
   r.integer("horizon", s.horizon, 1, 100'000'000);
@@ -295,9 +319,20 @@ inline TrainConfig preset_config(std::string_view preset, Algo algo) {
   } else if (preset == "reference_code") {
     c.agent = reference_code_parameters(algo == Algo::dqn);
     c.scenario = sumo::reference_code_preset();
+  } else if (preset == "tuned") {
+    // The paper's scenario and test protocol; the learning set-up of docs/experiments.md:
+    // each AV learns from its own share of the reward plus an exit bonus, with a 10 s
+    // horizon (γ = 0.99), a hard target copy every 1000 steps, per-AV ε and Adam at 1e-3.
+    c.scenario = sumo::paper_preset();
+    c.scenario.agent_exit_bonus = 30.0;
+    c.reward_assignment = RewardAssignment::per_agent;
+    c.agent.gamma = 0.99;
+    c.agent.target_update_tau = 1.0;
+    c.agent.exploration = ExplorationMode::per_agent;
+    c.agent.learning_rate = 1e-3;
   } else {
     throw ConfigError("preset", "preset '" + std::string(preset) +
-                                    "' is unknown; expected paper or reference_code");
+                                    "' is unknown; expected paper, reference_code or tuned");
   }
   return c;
 }
@@ -385,6 +420,12 @@ inline TrainConfig make_config(const json* file, const ConfigOverrides& flags,
     r->integer("epsilon_decay_steps", a.epsilon_decay_steps, 0, int_max);
     if (r->choice("exploration", idx, exploration_names))
       a.exploration = static_cast<ExplorationMode>(idx);
+    if (r->choice("train_mode", idx, control_mode_names)) c.train_mode = static_cast<sumo::ControlMode>(idx);
+    if (r->choice("test_mode", idx, control_mode_names)) c.test_mode = static_cast<sumo::ControlMode>(idx);
+    if (r->choice("reward_assignment", idx, reward_assignment_names))
+      c.reward_assignment = static_cast<RewardAssignment>(idx);
+    if (r->choice("architecture", idx, architecture_names))
+      c.architecture = static_cast<NetworkArchitecture>(idx);
     r->integer("episodes", c.episodes, 1, 100'000'000);
     r->integer("test_episodes", c.test_episodes, 0, 100'000'000);
     r->integer("seed", c.seed, 0, int_max);
@@ -462,6 +503,10 @@ inline ordered_json to_json(const TrainConfig& c) {
   j["exploration"] = std::string(detail::exploration_names[static_cast<std::size_t>(a.exploration)]);
   j["episodes"] = c.episodes;
   j["test_episodes"] = c.test_episodes;
+  j["train_mode"] = std::string(control_mode_names[static_cast<std::size_t>(c.train_mode)]);
+  j["test_mode"] = std::string(control_mode_names[static_cast<std::size_t>(c.test_mode)]);
+  j["reward_assignment"] = std::string(reward_assignment_names[static_cast<std::size_t>(c.reward_assignment)]);
+  j["architecture"] = std::string(architecture_names[static_cast<std::size_t>(c.architecture)]);
   j["seed"] = c.seed;
   ordered_json sc;
   sc["highway_length"] = s.highway_length;
@@ -479,6 +524,7 @@ inline ordered_json to_json(const TrainConfig& c) {
                    {"average_speed", s.weights.average_speed},
                    {"lane_change", s.weights.lane_change},
                    {"collision", s.weights.collision}};
+  sc["agent_exit_bonus"] = s.agent_exit_bonus;
   sc["lane_change_window"] = s.lane_change_window;
   sc["warmup_steps"] = s.warmup_steps;
   sc["horizon"] = s.horizon;

@@ -1,6 +1,5 @@
 #pragma once
-// One row of train.csv / test.csv (and the JSONL twins): the columns, named exactly as
-// issue 6 asks and in this order.
+// One row of train.csv / test.csv (and the JSONL twins): the columns and their order.
 
 #include <grl/io/metrics_log.hpp>
 
@@ -16,6 +15,7 @@ inline std::vector<std::string> episode_columns() {
   return {"episode",         "reward",          "reward_intention", "reward_speed",
           "penalty_lane_change", "penalty_collision", "loss",       "average_q",
           "steps",           "own_ramp_exits",  "wrong_exits",      "collisions",
+          "actions_left",    "actions_straight", "actions_right",   "commands_blocked",
           "epsilon",         "wall_seconds"};
 }
 
@@ -33,13 +33,19 @@ struct EpisodeRow {
   std::int64_t own_ramp_exits = 0;
   std::int64_t wrong_exits = 0;
   std::int64_t collisions = 0;
+  // Shares of the actions requested for AVs that could act (sum 1); empty when SUMO steers.
+  double actions_left = std::nan("");
+  double actions_straight = std::nan("");
+  double actions_right = std::nan("");
+  std::int64_t commands_blocked = 0;  ///< lane changes dropped by the rl_safe filter
   double epsilon = 0.0;             ///< ε at the episode's end (1 during the random phase)
   double wall_seconds = 0.0;
 
-  std::array<io::MetricValue, 14> values() const {
+  std::array<io::MetricValue, 18> values() const {
     return {episode, reward, reward_intention, reward_speed, penalty_lane_change,
             penalty_collision, loss, average_q, steps, own_ramp_exits, wrong_exits,
-            collisions, epsilon, wall_seconds};
+            collisions, actions_left, actions_straight, actions_right, commands_blocked,
+            epsilon, wall_seconds};
   }
 };
 

@@ -32,6 +32,31 @@ namespace {
 
 using namespace grl::train;
 
+/// `--set key=value`: a dotted key (scenario.hv_inflow) and a JSON value; a value that is not
+/// JSON is taken as a string (--set loss=huber). Returns the patch {"scenario": {...}}.
+json parse_set(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("", "--set '" + text + "': expected key=value (e.g. gamma=0.99, scenario.hv_inflow=0.2)");
+  const std::string key = text.substr(0, eq), raw = text.substr(eq + 1);
+  json value = json::parse(raw, nullptr, /*allow_exceptions=*/false);
+  if (value.is_discarded()) value = raw;
+  json patch = json::object();
+  json* at = &patch;
+  std::size_t begin = 0;
+  for (;;) {
+    const auto dot = key.find('.', begin);
+    const std::string part = key.substr(begin, dot == std::string::npos ? std::string::npos : dot - begin);
+    if (part.empty()) throw ConfigError(key, "--set '" + text + "': empty part in the key '" + key + "'");
+    if (dot == std::string::npos) {
+      (*at)[part] = value;
+      return patch;
+    }
+    at = &(*at)[part];
+    begin = dot + 1;
+  }
+}
+
 json read_config_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ConfigError("", "cannot open config file '" + path + "'");
@@ -55,7 +80,11 @@ int main(int argc, char** argv) {
                      ->check(CLI::IsMember(algos));
   auto* o_preset = app.add_option("--preset", preset, "Value set (default paper)")
                        ->check(CLI::IsMember(presets));
+  std::vector<std::string> sets;
   app.add_option("--config", config_file, "JSON file overriding the preset (keys: see --print-config)");
+  app.add_option("--set", sets,
+                 "key=value overriding one configuration key after --config (repeatable; dotted keys "
+                 "for the scenario: --set scenario.hv_inflow=0.2)");
   auto* o_seed = app.add_option("--seed", seed, "Seed of the whole run (agent and simulator)");
   auto* o_episodes = app.add_option("--episodes", episodes, "Training episodes");
   auto* o_test = app.add_option("--test-episodes", test_episodes, "Greedy test episodes after training");
@@ -102,13 +131,18 @@ int main(int argc, char** argv) {
       opts.resume = resume;
       if (out_dir == "grl-train-out" && !app.get_option("--out")->count())
         opts.out = std::filesystem::path(resume).parent_path();
-      if (!config_file.empty() || flags.algo || flags.preset || flags.seed)
+      if (!config_file.empty() || !sets.empty() || flags.algo || flags.preset || flags.seed)
         throw ConfigError("resume", "--resume continues a run with its own config.json; "
-                                    "--config, --algo, --preset and --seed are not allowed with it");
+                                    "--config, --set, --algo, --preset and --seed are not allowed with it");
       config_file = (opts.out / "config.json").string();
     }
     std::optional<json> file;
     if (!config_file.empty()) file = read_config_file(config_file);
+    for (const auto& s : sets) {
+      if (!file) file = json::object();
+      if (!file->is_object()) break;  // make_config names the document's fault
+      file->merge_patch(parse_set(s));
+    }
     ConfigLimits limits;
     // The replay's real entry size: what replay_capacity will cost when the buffer is full.
     limits.bytes_per_transition =

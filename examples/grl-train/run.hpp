@@ -69,7 +69,7 @@ using Environment = sumo::RampEnvironment<sumo::PaperRampSizes>;
 /// The whole run; returns the exit status.
 inline int run(const TrainConfig& cfg, const RunOptions& opts) {
   Progress progress(Progress::detect(opts.quiet), cfg.episodes + cfg.test_episodes);
-  return with_policy<Environment>(cfg.algo, [&]<class Policy>(std::type_identity<Policy>) {
+  return with_policy<Environment>(cfg.algo, cfg.architecture, [&]<class Policy>(std::type_identity<Policy>) {
     TrainLoop<Environment, Policy> loop(cfg, opts.out, opts.checkpoint_every, opts.stop_after, progress);
     if (opts.resume.empty()) {
       prepare_new_run(cfg, opts, Environment::num_av, libsumo::Simulation::getVersion().second);

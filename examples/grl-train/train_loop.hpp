@@ -181,11 +181,11 @@ class TrainLoop {
     std::signal(SIGTERM, detail::on_stop_signal);
     const auto baseline = cfg_.algo == Algo::rule ? sumo::ControlMode::rule_based
                                                   : sumo::ControlMode::rule_based_reference;
-    const bool rule = is_baseline(cfg_.algo);
+    const bool rule = sumo_steers(cfg_.algo);
     if (state_.phase == 0) {
-      if (const int rc = train(rule ? baseline : sumo::ControlMode::rl); rc >= 0) return rc;
+      if (const int rc = train(rule ? baseline : cfg_.train_mode); rc >= 0) return rc;
     }
-    if (const int rc = test(rule ? baseline : sumo::ControlMode::rl_safe); rc >= 0) return rc;
+    if (const int rc = test(rule ? baseline : cfg_.test_mode); rc >= 0) return rc;
     finish();
     return 0;
   }
@@ -264,7 +264,10 @@ class TrainLoop {
       t.sumo += seconds(t_act, t_env);
       t_prev = t_env;
       if (learn) {
-        policy_.observe(s, a, r.reward, env.observation(), r);
+        if (cfg_.reward_assignment == RewardAssignment::per_agent)
+          policy_.observe(s, a, r.reward, env.agent_rewards(), env.observation(), r);
+        else
+          policy_.observe(s, a, r.reward, env.observation(), r);
         t_prev = clock::now();
         t.observe += seconds(t_env, t_prev);
       }
@@ -277,6 +280,12 @@ class TrainLoop {
     row.own_ramp_exits = m.own_ramp_exits;
     row.wrong_exits = m.wrong_exits();
     row.collisions = m.collisions;
+    if (const long total = m.actions_total(); total > 0) {
+      row.actions_left = static_cast<double>(m.actions_requested[0]) / static_cast<double>(total);
+      row.actions_straight = static_cast<double>(m.actions_requested[1]) / static_cast<double>(total);
+      row.actions_right = static_cast<double>(m.actions_requested[2]) / static_cast<double>(total);
+    }
+    row.commands_blocked = m.commands_blocked;
     row.loss = stats.mean_loss;
     row.average_q = stats.average_q;
     row.epsilon = learn ? policy_.epsilon() : 0.0;

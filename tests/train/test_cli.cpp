@@ -49,6 +49,33 @@ TEST_CASE("out-of-range hyper-parameters exit 2 with the key, the value and the 
   check_config_rejected("replay_memory", R"({"replay_capacity": 1e15})", "replay_capacity");
 }
 
+TEST_CASE("--set goes through the same validation: exit 2 naming the key, nothing written") {
+  const fs::path dir = fresh_dir("cli_set");
+  for (const auto& [set, key] : std::vector<std::pair<std::string, std::string>>{
+           {"gamma=2", "gamma"},
+           {"learning_rat=0.1", "learning_rat"},
+           {"scenario.hv_inflow=-1", "scenario.hv_inflow"},
+           {"test_mode=safe", "test_mode"},
+           {"architecture=gat", "architecture"},
+           {"reward_assignment=mine", "reward_assignment"},
+           {"scenario.agent_exit_bonus=-3", "scenario.agent_exit_bonus"}}) {
+    CAPTURE(set);
+    const Outcome r = run_grl_train({"--set", set, "--out", (dir / "out").string()});
+    CAPTURE(r.output);
+    CHECK(r.status == 2);
+    CHECK(r.output.find("'" + key + "'") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir / "out"));
+  }
+  const Outcome bad = run_grl_train({"--set", "gamma", "--out", (dir / "out").string()});
+  CHECK(bad.status == 2);
+  CHECK(bad.output.find("expected key=value") != std::string::npos);
+  // A value that is not JSON is a string; the effective configuration shows what was set.
+  const Outcome shown = run_grl_train({"--set", "loss=huber", "--set", "scenario.hv_inflow=0.25", "--print-config"});
+  REQUIRE(shown.status == 0);
+  CHECK(shown.output.find("\"loss\": \"huber\"") != std::string::npos);
+  CHECK(shown.output.find("\"hv_inflow\": 0.25") != std::string::npos);
+}
+
 TEST_CASE("negative counts exit 2, and the message carries the value and the range") {
   check_config_rejected("negative_count", R"({"random_steps": -10})", "random_steps");
   check_config_rejected("negative_warmup", R"({"scenario": {"warmup_steps": -1}})", "scenario.warmup_steps");

@@ -103,9 +103,11 @@ TEST_CASE("to_json and make_config round-trip every value exactly") {
   TrainConfig a = from_text(
       R"({"algo": "dueling_dqn", "learning_rate": 3.3e-5, "loss": "huber", "exploration": "per_agent",
           "replay_capacity": 1e5, "epsilon": 0.25, "epsilon_end": 0.05, "epsilon_decay_steps": 1000,
+          "train_mode": "rl_safe", "test_mode": "rl", "reward_assignment": "per_agent",
+          "architecture": "self_loops",
           "scenario": {"ramp_positions": [150.5, 333.25], "hv_max_speed": 13.7, "hv_hv_edges": true,
                        "horizon": 77, "work_dir": "/tmp/x", "av_rule_lane_change_mode": 1621,
-                       "netconvert": "/opt/netconvert"}})");
+                       "netconvert": "/opt/netconvert", "agent_exit_bonus": 2.5}})");
   const std::string text = to_json(a).dump();
   const TrainConfig b = from_text(text);
   CHECK(to_json(b).dump() == text);
@@ -121,6 +123,49 @@ TEST_CASE("to_json and make_config round-trip every value exactly") {
   CHECK(b.scenario.work_dir == "/tmp/x");
   CHECK(b.scenario.av_rule_lane_change_mode == 1621);
   CHECK(b.scenario.netconvert == "/opt/netconvert");
+  CHECK(b.train_mode == grl::sumo::ControlMode::rl_safe);
+  CHECK(b.test_mode == grl::sumo::ControlMode::rl);
+  CHECK(b.reward_assignment == RewardAssignment::per_agent);
+  CHECK(b.architecture == NetworkArchitecture::self_loops);
+  CHECK(b.scenario.agent_exit_bonus == 2.5);
+}
+
+TEST_CASE("defaults: train without, test with the safety filter; team reward; the paper's network") {
+  const TrainConfig c = make_config(nullptr, {}, "w", limits);
+  CHECK(c.train_mode == grl::sumo::ControlMode::rl);
+  CHECK(c.test_mode == grl::sumo::ControlMode::rl_safe);
+  CHECK(c.reward_assignment == RewardAssignment::team);
+  CHECK(c.architecture == NetworkArchitecture::reference);
+  CHECK(c.scenario.agent_exit_bonus == 0.0);
+  check_rejected(R"({"train_mode": "rule_based"})", "train_mode", "expected one of rl, rl_safe");
+  check_rejected(R"({"reward_assignment": "shared"})", "reward_assignment", "expected one of team, per_agent");
+  check_rejected(R"({"architecture": "gat"})", "architecture", "expected one of reference, self_loops");
+  check_rejected(R"({"scenario": {"agent_exit_bonus": -1}})", "scenario.agent_exit_bonus", "expected a number >= 0");
+}
+
+TEST_CASE("tuned preset: the paper's scenario and test protocol, the learning set-up of the experiments") {
+  ConfigOverrides f;
+  f.preset = "tuned";
+  const TrainConfig t = make_config(nullptr, f, "w", limits);
+  const TrainConfig paper = make_config(nullptr, {}, "w", limits);
+  CHECK(t.preset == "tuned");
+  CHECK(t.reward_assignment == RewardAssignment::per_agent);
+  CHECK(t.scenario.agent_exit_bonus == 30.0);
+  CHECK(t.agent.gamma == 0.99);
+  CHECK(t.agent.target_update_tau == 1.0);
+  CHECK(t.agent.exploration == grl::ExplorationMode::per_agent);
+  CHECK(t.agent.learning_rate == 1e-3);
+  CHECK(t.test_mode == grl::sumo::ControlMode::rl_safe);
+  // Everything else is the paper's: the scenario apart from the (training-only) exit bonus,
+  // the schedule, the replay, the episode counts.
+  ordered_json jt = to_json(t), jp = to_json(paper);
+  for (const char* k : {"preset", "reward_assignment", "gamma", "target_update_tau", "exploration", "learning_rate"}) {
+    jt.erase(k);
+    jp.erase(k);
+  }
+  jt["scenario"].erase("agent_exit_bonus");
+  jp["scenario"].erase("agent_exit_bonus");
+  CHECK(jt.dump() == jp.dump());
 }
 
 TEST_CASE("unknown keys are rejected at every level, naming the allowed keys") {

@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <string>
+#include <algorithm>
 #include <thread>
 #include <vector>
 
@@ -29,7 +30,14 @@ namespace {
 const std::vector<std::string> columns{
     "episode", "reward", "reward_intention", "reward_speed", "penalty_lane_change",
     "penalty_collision", "loss", "average_q", "steps", "own_ramp_exits", "wrong_exits",
-    "collisions", "epsilon", "wall_seconds"};
+    "collisions", "actions_left", "actions_straight", "actions_right", "commands_blocked",
+    "epsilon", "wall_seconds"};
+
+std::size_t column(const std::string& name) {
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  REQUIRE_MESSAGE(it != columns.end(), name);
+  return static_cast<std::size_t>(it - columns.begin());
+}
 
 double cell_value(const std::string& cell) {
   double v = std::nan("");
@@ -40,9 +48,10 @@ double cell_value(const std::string& cell) {
 }
 
 /// Checks one CSV + its JSONL twin: header, row count, finite cells, episodes 1..n.
-/// `learned`: loss and average_q are present (else loss must be empty).
+/// `has_loss` / `has_q`: loss and average_q are present (else empty); `has_actions`: grl
+/// steered the AVs, so the action shares are present (else empty).
 void check_log(const fs::path& run, const std::string& stem, std::size_t rows, bool has_loss,
-               bool has_q) {
+               bool has_q, bool has_actions = true) {
   CAPTURE(stem);
   const auto lines = lines_of(slurp(run / (stem + ".csv")));
   REQUIRE(lines.size() == rows + 1);
@@ -55,7 +64,9 @@ void check_log(const fs::path& run, const std::string& stem, std::size_t rows, b
     const auto j = nlohmann::json::parse(jsonl[i - 1]);
     for (std::size_t c = 0; c < cells.size(); ++c) {
       CAPTURE(columns[c]);
-      const bool may_be_empty = (columns[c] == "loss" && !has_loss) || (columns[c] == "average_q" && !has_q);
+      const bool is_share = columns[c].rfind("actions_", 0) == 0;
+      const bool may_be_empty = (columns[c] == "loss" && !has_loss) || (columns[c] == "average_q" && !has_q) ||
+                                (is_share && !has_actions);
       if (may_be_empty) {
         CHECK(cells[c].empty());
         CHECK(j.at(columns[c]).is_null());
@@ -66,8 +77,15 @@ void check_log(const fs::path& run, const std::string& stem, std::size_t rows, b
       CHECK(j.at(columns[c]).get<double>() == v);  // the JSONL row is the CSV row
     }
     CHECK(cell_value(cells[0]) == static_cast<double>(i));
-    CHECK(cell_value(cells[8]) > 0);  // steps
-    const double eps = cell_value(cells[12]);
+    CHECK(cell_value(cells[column("steps")]) > 0);
+    if (has_actions) {
+      const double shares = cell_value(cells[column("actions_left")]) + cell_value(cells[column("actions_straight")]) +
+                            cell_value(cells[column("actions_right")]);
+      CHECK(shares == doctest::Approx(1.0));
+    } else {
+      CHECK(cell_value(cells[column("commands_blocked")]) == 0);
+    }
+    const double eps = cell_value(cells[column("epsilon")]);
     CHECK(eps >= 0.0);
     CHECK(eps <= 1.0);
     // reward = Σ w·term with the default weights (3, 0.8, 0.05, 0.8).
@@ -89,8 +107,19 @@ void check_run(const std::string& algo) {
                         "test.jsonl", "checkpoint.grl", "done"})
     CHECK_MESSAGE(fs::exists(run / f), f);
   const bool rule = algo == "rule" || algo == "rule_reference";
-  check_log(run, "train", 2, !rule, !rule);
-  check_log(run, "test", 1, false, !rule);
+  const bool learns = !rule && algo != "always_right" && algo != "random";
+  check_log(run, "train", 2, learns, learns, !rule);
+  check_log(run, "test", 1, false, learns, !rule);
+  if (algo == "always_right") {
+    for (const char* stem : {"train.csv", "test.csv"}) {
+      const auto lines = lines_of(slurp(run / stem));
+      for (std::size_t i = 1; i < lines.size(); ++i) CHECK(cell_value(split(lines[i])[column("actions_right")]) == 1.0);
+    }
+  }
+  if (!rule) {  // the test phase runs under the safety filter (rl_safe), training does not
+    CHECK(cell_value(split(lines_of(slurp(run / "train.csv")).at(1))[column("commands_blocked")]) == 0);
+    CHECK(cell_value(split(lines_of(slurp(run / "test.csv")).at(1))[column("commands_blocked")]) > 0);
+  }
 
   const auto config = nlohmann::json::parse(slurp(run / "config.json"));
   CHECK(config.at("algo") == algo);
@@ -144,11 +173,15 @@ TEST_CASE("end to end: dueling_dqn") { check_run("dueling_dqn"); }
 TEST_CASE("end to end: d3qn") { check_run("d3qn"); }
 TEST_CASE("end to end: rule-based baseline") { check_run("rule"); }
 TEST_CASE("end to end: rule-based baseline with the reference router") { check_run("rule_reference"); }
+TEST_CASE("end to end: always_right baseline") { check_run("always_right"); }
+TEST_CASE("end to end: random baseline") { check_run("random"); }
 
-TEST_CASE("resume after --stop-after gives the rows of the uninterrupted run") {
-  const fs::path dir = fresh_dir("e2e_resume");
+TEST_CASE_TEMPLATE_DEFINE("resume after --stop-after gives the rows of the uninterrupted run", T, resume_case) {
+  const std::string algo = T::name();
+  CAPTURE(algo);
+  const fs::path dir = fresh_dir("e2e_resume_" + algo);
   write_text(dir / "config.json", small_config(dir / "sumo"));
-  const std::vector<std::string> common{"--algo", "d3qn", "--episodes", "4", "--test-episodes", "2"};
+  const std::vector<std::string> common{"--algo", algo, "--episodes", "4", "--test-episodes", "2"};
   const fs::path whole = uninterrupted(dir, common);
 
   const fs::path part = dir / "part";
@@ -166,6 +199,33 @@ TEST_CASE("resume after --stop-after gives the rows of the uninterrupted run") {
   check_same_rows(whole, part);
   const auto meta = nlohmann::json::parse(slurp(part / "meta.json"));
   CHECK(meta.at("resumed_at").size() == 1);
+}
+
+// The random baseline's stream is checkpointed too, so its resumed rows are exact as well.
+struct ResumeD3qn { static const char* name() { return "d3qn"; } };
+struct ResumeRandom { static const char* name() { return "random"; } };
+TEST_CASE_TEMPLATE_INVOKE(resume_case, ResumeD3qn, ResumeRandom);
+
+TEST_CASE("tuned preset with --set: the per-AV set-up runs end to end and is recorded") {
+  const fs::path dir = fresh_dir("e2e_tuned");
+  write_text(dir / "config.json", small_config(dir / "sumo"));
+  const fs::path run = dir / "run";
+  const Outcome r = run_grl_train({"--preset", "tuned", "--config", (dir / "config.json").string(), "--set",
+                                   "architecture=self_loops", "--set", "test_mode=rl", "--set",
+                                   "scenario.agent_exit_bonus=5", "--out", run.string(), "--quiet"});
+  REQUIRE_MESSAGE(r.status == 0, r.output);
+  const auto config = nlohmann::json::parse(slurp(run / "config.json"));
+  CHECK(config.at("preset") == "tuned");
+  CHECK(config.at("reward_assignment") == "per_agent");
+  CHECK(config.at("architecture") == "self_loops");
+  CHECK(config.at("test_mode") == "rl");
+  CHECK(config.at("train_mode") == "rl");
+  CHECK(config.at("gamma") == 0.99);
+  CHECK(config.at("scenario").at("agent_exit_bonus") == 5.0);
+  check_log(run, "train", 2, true, true);
+  check_log(run, "test", 1, false, true);
+  // Tested without the safety filter: nothing is dropped.
+  CHECK(cell_value(split(lines_of(slurp(run / "test.csv")).at(1))[column("commands_blocked")]) == 0);
 }
 
 TEST_CASE("SIGTERM ends the episode, checkpoints, and the resumed run equals the uninterrupted one") {
