@@ -1,0 +1,138 @@
+#!/usr/bin/python3
+"""The sweep grid: which runs exist, what grl-train arguments each one takes, and how the
+report names and colours it. scripts/sweep, scripts/report and scripts/slurm-sweep.sh all read
+this one list, so a new agent, baseline or ablation is added here and nowhere else.
+
+    python3 scripts/grid.py              the default grid, one entry per line (for shell loops)
+    python3 scripts/grid.py --all        every known entry, one per line
+    python3 scripts/grid.py --args ENTRY the grl-train arguments of ENTRY, on one line
+
+A grid entry is also the name of its run directory (SWEEP/<entry>/seed<N>/). It is either an
+algorithm name (`--algo NAME`) or `<agent>_<variant>` for an ablation of an agent, e.g.
+`d3qn_self_loops` = `--algo d3qn --set architecture=self_loops` (the graph-blind ablation: the
+GCN sees only self-loops). The seed, the preset and the output directory are not part of an
+entry: the caller adds them.
+"""
+
+import shlex
+import sys
+
+# Learning agents (grl-train --algo).
+AGENTS = ("dqn", "double_dqn", "dueling_dqn", "d3qn")
+
+# Baselines learn nothing. always_right: every AV requests "right" every step (what the
+# reference code effectively ran); random: uniform random actions; rule / rule_reference:
+# SUMO's LC2013 steers the AVs (rule: the AV's ramp is in its route from departure;
+# rule_reference: routed by the reference's router).
+BASELINES = ("always_right", "random", "rule", "rule_reference")
+
+# Baselines where SUMO, not the agent, chooses lane changes: no actions are requested, so
+# their action-share columns are empty.
+SUMO_STEERED = ("rule", "rule_reference")
+
+# Ablations of an agent: variant name -> the `--set` assignments it adds. The run directory
+# of agent A under variant V is `A_V`.
+ABLATIONS = {
+    "self_loops": ("architecture=self_loops",),
+}
+
+# grl-train's presets (--preset); scripts/sweep checks its --preset against these so a typo
+# fails before any run starts.
+PRESETS = ("paper", "reference_code", "tuned")
+
+# The default grid: the four agents and every baseline. Ablations are opt-in (--algos).
+DEFAULT = AGENTS + BASELINES
+
+# Every entry, in the order tables and legends list them: agents, their ablations, baselines.
+ENTRIES = AGENTS + tuple(f"{a}_{v}" for v in ABLATIONS for a in AGENTS) + BASELINES
+
+_AGENT_LABELS = {"dqn": "DQN", "double_dqn": "Double DQN", "dueling_dqn": "Dueling DQN",
+                 "d3qn": "D3QN"}
+_BASELINE_LABELS = {"always_right": "Always right", "random": "Random",
+                    "rule": "Rule-based", "rule_reference": "Rule-based (reference router)"}
+_VARIANT_LABELS = {"self_loops": "self-loops only"}
+
+# Agents keep matplotlib's tab10 hues of earlier reports; an ablation takes the light tab20
+# partner of its agent's hue, so "same agent, ablated" reads at a glance.
+_AGENT_COLOURS = {"dqn": ("tab:blue", "#aec7e8"), "double_dqn": ("tab:orange", "#ffbb78"),
+                  "dueling_dqn": ("tab:green", "#98df8a"), "d3qn": ("tab:red", "#ff9896")}
+_BASELINE_COLOURS = {"always_right": "tab:olive", "random": "tab:cyan",
+                     "rule": "tab:gray", "rule_reference": "tab:brown"}
+
+
+class UnknownEntry(ValueError):
+    """An entry that is neither an algorithm nor `<agent>_<variant>` of a known variant."""
+
+
+def parse(entry):
+    """(algo, variant) of an entry; variant is None for a plain algorithm."""
+    if entry in AGENTS or entry in BASELINES:
+        return entry, None
+    for variant in ABLATIONS:
+        suffix = "_" + variant
+        if entry.endswith(suffix) and entry[: -len(suffix)] in AGENTS:
+            return entry[: -len(suffix)], variant
+    raise UnknownEntry(f"unknown grid entry '{entry}'; expected one of: {', '.join(ENTRIES)}")
+
+
+def algo(entry):
+    return parse(entry)[0]
+
+
+def is_baseline(entry):
+    """Baselines learn nothing: no random phase, no loss, no Q-values."""
+    return algo(entry) in BASELINES
+
+
+def is_sumo_steered(entry):
+    return algo(entry) in SUMO_STEERED
+
+
+def train_args(entry):
+    """The grl-train arguments that make a run of `entry` (without seed, preset or --out)."""
+    a, variant = parse(entry)
+    args = ["--algo", a]
+    for assignment in ABLATIONS.get(variant, ()):
+        args += ["--set", assignment]
+    return args
+
+
+def label(entry):
+    a, variant = parse(entry)
+    base = _AGENT_LABELS.get(a) or _BASELINE_LABELS[a]
+    return f"{base}, {_VARIANT_LABELS[variant]}" if variant else base
+
+
+def colour(entry):
+    a, variant = parse(entry)
+    if a in _AGENT_COLOURS:
+        return _AGENT_COLOURS[a][1 if variant else 0]
+    return _BASELINE_COLOURS[a]
+
+
+def linestyle(entry):
+    """Ablations are dotted so they stay apart from their agent even where colours blur."""
+    return ":" if parse(entry)[1] else "-"
+
+
+def main(argv):
+    if not argv:
+        print("\n".join(DEFAULT))
+        return 0
+    if argv == ["--all"]:
+        print("\n".join(ENTRIES))
+        return 0
+    if len(argv) == 2 and argv[0] == "--args":
+        try:
+            print(shlex.join(train_args(argv[1])))
+        except UnknownEntry as e:
+            print(f"grid: --args: {e}", file=sys.stderr)
+            return 2
+        return 0
+    print("usage: grid.py [--all | --args ENTRY]", file=sys.stderr)
+    print(f"grid: unexpected arguments: {' '.join(argv)}", file=sys.stderr)
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
