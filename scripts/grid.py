@@ -111,8 +111,9 @@ def colour(entry):
 
 
 def linestyle(entry):
-    """Ablations are dotted so they stay apart from their agent even where colours blur."""
-    return ":" if parse(entry)[1] else "-"
+    """Ablations are dash-dotted so they stay apart from their agent even where colours blur
+    (the report draws the reference logs dashed)."""
+    return "-." if parse(entry)[1] else "-"
 
 
 def main(argv):

@@ -1,5 +1,6 @@
-# scripts/report (issue 6) on a synthetic sweep; needs /usr/bin/python3 with matplotlib.
-execute_process(COMMAND /usr/bin/python3 -c "import matplotlib"
+# scripts/report on a synthetic sweep; needs /usr/bin/python3 with matplotlib and
+# numpy (the bootstrap intervals).
+execute_process(COMMAND /usr/bin/python3 -c "import matplotlib, numpy"
   RESULT_VARIABLE _grl_no_matplotlib OUTPUT_QUIET ERROR_QUIET)
 if(_grl_no_matplotlib EQUAL 0)
   add_test(NAME report:synthetic_sweep
@@ -7,5 +8,5 @@ if(_grl_no_matplotlib EQUAL 0)
             ${PROJECT_SOURCE_DIR}/scripts/report ${CMAKE_CURRENT_BINARY_DIR}/work)
   set_tests_properties(report:synthetic_sweep PROPERTIES LABELS report)
 else()
-  message(STATUS "grl: report tests skipped (/usr/bin/python3 has no matplotlib)")
+  message(STATUS "grl: report tests skipped (/usr/bin/python3 lacks matplotlib or numpy)")
 endif()
