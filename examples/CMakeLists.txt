@@ -71,6 +71,10 @@ if(GRL_HAVE_SUMO AND TARGET CLI11::CLI11 AND TARGET nlohmann_json::nlohmann_json
       OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
   endif()
   target_compile_definitions(grl-train PRIVATE GRL_GIT_COMMIT="${_grl_commit}")
+  # grl-probe: Q-values of a trained run on hand-built graphs (docs/experiments.md).
+  add_executable(grl-probe grl-train/probe.cpp)
+  target_link_libraries(grl-probe PRIVATE grl::grl grl::sumo CLI11::CLI11 nlohmann_json::nlohmann_json)
+  grl_fast_target(grl-probe)
   if(GRL_INSTALL)
     install(TARGETS grl-train)
   endif()

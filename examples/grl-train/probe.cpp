@@ -1,0 +1,96 @@
+// grl-probe: the greedy action and Q-values of a trained grl-train agent on hand-built
+// one-AV graphs of the ramp scenario (every ramp, lane and a grid of positions), to see
+// whether what it learnt depends on the state.
+//
+//   grl-probe RUN_DIR        (RUN_DIR holds config.json and checkpoint.grl)
+//
+// Exit status: 0 printed, 1 unreadable run, 2 bad command line, 3 unusable checkpoint.
+
+#include "agents.hpp"
+#include "config.hpp"
+#include "run.hpp"
+
+#include <grl/io/checkpoint.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <type_traits>
+
+namespace {
+
+using namespace grl::train;
+
+/// One AV in slot num_hv (no other vehicle): [v/vmax, x/L, lane one-hot, intention one-hot].
+template <class Obs>
+Obs one_av(const TrainConfig& cfg, int ramp, int lane, double x, double speed_share) {
+  Obs s;
+  const int slot = Environment::num_hv;
+  s.features(slot, 0) = static_cast<float>(speed_share);
+  s.features(slot, 1) = static_cast<float>(x / cfg.scenario.highway_length);
+  s.features(slot, 2 + lane) = 1.0f;
+  s.features(slot, 2 + Environment::num_lanes + 1 + ramp) = 1.0f;
+  s.adjacency(slot, slot) = 1;
+  s.mask(slot) = 1;
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::cerr << "usage: grl-probe RUN_DIR\n";
+    return 2;
+  }
+  const std::filesystem::path dir = argv[1];
+  TrainConfig cfg;
+  try {
+    std::ifstream in(dir / "config.json");
+    if (!in) throw ConfigError("", "cannot open " + (dir / "config.json").string());
+    std::stringstream text;
+    text << in.rdbuf();
+    const json file = parse_config_text(text.str(), (dir / "config.json").string());
+    cfg = make_config(&file, {}, (dir / "sumo").string());
+  } catch (const std::exception& e) {
+    std::cerr << "grl-probe: " << e.what() << "\n";
+    return 1;
+  }
+  if (is_baseline(cfg.algo)) {
+    std::cerr << "grl-probe: " << to_string(cfg.algo) << " is a baseline: it has no Q-network\n";
+    return 2;
+  }
+  try {
+    return with_policy<Environment>(cfg.algo, cfg.architecture, [&]<class Agent>(std::type_identity<Agent>) {
+      if constexpr (requires { typename Agent::network_type; }) {
+        Agent agent(cfg.agent);
+        agent.read_checkpoint(grl::io::CheckpointReader::from_file(dir / checkpoint_name));
+        const char* names[] = {"left", "straight", "right"};
+        std::printf("%s (%s, %s): one AV, speed 0.8 v_max, no other vehicle\n", std::string(to_string(cfg.algo)).c_str(),
+                    cfg.preset.c_str(), std::string(architecture_names[static_cast<std::size_t>(cfg.architecture)]).c_str());
+        std::printf("ramp  x (m)  lane  greedy     Q(left)  Q(straight)  Q(right)\n");
+        for (int ramp = 0; ramp < 2; ++ramp)
+          for (double x : {20.0, 100.0, 180.0, 220.0, 300.0, 380.0})
+            for (int lane = 0; lane < Environment::num_lanes; ++lane) {
+              const auto s = one_av<typename Agent::observation_type>(cfg, ramp, lane, x, 0.8);
+              const auto& q = agent.q_values(s);
+              const int slot = Environment::num_hv;
+              int best = 0;
+              for (int a = 1; a < 3; ++a)
+                if (q(slot, a) > q(slot, best)) best = a;
+              std::printf("%4d  %5.0f  %4d  %-9s %8.3f  %11.3f  %8.3f\n", ramp + 1, x, lane, names[best],
+                          static_cast<double>(q(slot, 0)), static_cast<double>(q(slot, 1)),
+                          static_cast<double>(q(slot, 2)));
+            }
+        return 0;
+      } else {
+        return 2;
+      }
+    });
+  } catch (const grl::io::CheckpointError& e) {
+    std::cerr << "grl-probe: " << e.what() << "\n";
+    return 3;
+  }
+}
