@@ -75,6 +75,10 @@ if(GRL_HAVE_SUMO AND TARGET CLI11::CLI11 AND TARGET nlohmann_json::nlohmann_json
   add_executable(grl-probe grl-train/probe.cpp)
   target_link_libraries(grl-probe PRIVATE grl::grl grl::sumo CLI11::CLI11 nlohmann_json::nlohmann_json)
   grl_fast_target(grl-probe)
+  # grl-filter-probe: how often SUMO flags a requested lane change as blocked (docs/experiments.md).
+  add_executable(grl-filter-probe grl-train/filter_probe.cpp)
+  target_link_libraries(grl-filter-probe PRIVATE grl::grl grl::sumo)
+  grl_fast_target(grl-filter-probe)
   if(GRL_INSTALL)
     install(TARGETS grl-train)
   endif()

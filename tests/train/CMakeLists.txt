@@ -23,7 +23,8 @@ if(GRL_HAVE_SUMO AND TARGET CLI11::CLI11 AND TARGET nlohmann_json::nlohmann_json
   foreach(_suite cli end_to_end)
     grl_add_doctest(train_${_suite} SOURCES test_${_suite}.cpp
       LIBS nlohmann_json::nlohmann_json LABELS train)
-    target_compile_definitions(train_${_suite} PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>")
-    add_dependencies(train_${_suite} grl-train)
+    target_compile_definitions(train_${_suite} PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>"
+                               GRL_PROBE_EXE="$<TARGET_FILE:grl-probe>")
+    add_dependencies(train_${_suite} grl-train grl-probe)
   endforeach()
 endif()

@@ -36,9 +36,9 @@ inline std::string quote(const std::string& s) {
   return q;
 }
 
-/// Runs grl-train with `args`; stdin is closed so nothing can wait on it.
-inline Outcome run_grl_train(const std::vector<std::string>& args) {
-  std::string cmd = quote(GRL_TRAIN_EXE);
+/// Runs `exe` with `args`; stdin is closed so nothing can wait on it.
+inline Outcome run_program(const std::string& exe, const std::vector<std::string>& args) {
+  std::string cmd = quote(exe);
   for (const auto& a : args) {
     cmd.push_back(' ');
     cmd.append(quote(a));
@@ -54,6 +54,8 @@ inline Outcome run_grl_train(const std::vector<std::string>& args) {
   out.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
   return out;
 }
+
+inline Outcome run_grl_train(const std::vector<std::string>& args) { return run_program(GRL_TRAIN_EXE, args); }
 
 inline std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -226,6 +226,16 @@ TEST_CASE("tuned preset with --set: the per-AV set-up runs end to end and is rec
   check_log(run, "test", 1, false, true);
   // Tested without the safety filter: nothing is dropped.
   CHECK(cell_value(split(lines_of(slurp(run / "test.csv")).at(1))[column("commands_blocked")]) == 0);
+
+  // grl-probe reads the run back: a header, then 2 ramps x 6 positions x 3 lanes of Q-values.
+  const Outcome probe = run_program(GRL_PROBE_EXE, {run.string()});
+  REQUIRE_MESSAGE(probe.status == 0, probe.output);
+  const auto lines = lines_of(probe.output);
+  REQUIRE(lines.size() == 2 + 36);
+  CHECK(lines[0].find("d3qn (tuned, self_loops)") == 0);
+  CHECK(split(lines[2], ' ').front() == "");  // rows are right-aligned numbers
+  const Outcome baseline = run_program(GRL_PROBE_EXE, {(dir / "nowhere").string()});
+  CHECK(baseline.status == 1);
 }
 
 TEST_CASE("SIGTERM ends the episode, checkpoints, and the resumed run equals the uninterrupted one") {
