@@ -47,7 +47,7 @@ std::vector<Obs> scenes(int count, std::uint64_t seed) {
 
 /// FLOP of one forward of the reference network over one 40-node graph with dense
 /// aggregation (per node: encoder 8→32→32, GCN 32→32 + Â row, FC 32→32, policy 64→32→32,
-/// head 32→A(+1)): ≈ 0.62 MFLOP, as in DESIGN.md.
+/// head 32→A(+1)): ≈ 0.62 MFLOP (docs/architecture.md).
 template <class Agent>
 double forward_flops() {
   constexpr bool dueling =

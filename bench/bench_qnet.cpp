@@ -1,4 +1,4 @@
-// The reference graph Q-network (DESIGN.md) on ramp-like 40-node graphs: act (forward of one
+// The reference graph Q-network (docs/architecture.md) on ramp-like 40-node graphs: act (forward of one
 // graph), forward+backward on a batch of 32, and the network part of a Double-DQN update
 // (online Q(s), online and target Q(s'), backward, Adam). Counters: flops as a rate.
 //

@@ -97,7 +97,7 @@ struct TrainConfig {
 /// Machine facts the validation needs, injectable so tests do not depend on the host.
 struct ConfigLimits {
   std::uint64_t memory_bytes = 0;          ///< 0: ask the system
-  std::uint64_t bytes_per_transition = 2048;  ///< DESIGN.md's replay budget per transition
+  std::uint64_t bytes_per_transition = 2048;  ///< the 2 KB replay budget per transition
 };
 
 inline std::uint64_t physical_memory_bytes() {
@@ -309,7 +309,7 @@ inline void read_scenario(const json& obj, sumo::RampScenarioConfig& s) {
 
 }  // namespace detail
 
-/// The preset's values for `algo` (DESIGN.md protocol table).
+/// The preset's values for `algo` (docs/semantics.md).
 inline TrainConfig preset_config(std::string_view preset, Algo algo) {
   TrainConfig c;
   c.algo = algo;

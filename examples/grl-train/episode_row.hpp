@@ -22,7 +22,7 @@ inline std::vector<std::string> episode_columns() {
 struct EpisodeRow {
   std::int64_t episode = 0;  ///< 1-based within its phase
   double reward = 0.0;       ///< sum over the episode's agent steps of the weighted reward
-  // The unweighted terms summed over the episode (reward = Σ w·term, DESIGN.md).
+  // The unweighted terms summed over the episode (reward = Σ w·term).
   double reward_intention = 0.0;
   double reward_speed = 0.0;
   double penalty_lane_change = 0.0;

@@ -31,7 +31,7 @@ typename Net::batch_type random_batch(int graphs, std::uint64_t seed) {
 }
 }  // namespace
 
-TEST_CASE("the reference network has DESIGN.md's shapes") {
+TEST_CASE("the reference network has the paper's shapes") {
   // Encoder 8*32+32 + 32*32+32; GCN 32*32 (no bias); FC 32*32+32; policy 64*32+32 + 32*32+32.
   constexpr std::size_t body = 288 + 1056 + 1024 + 1056 + 2080 + 1056;
   CHECK(Plain::parameter_count == body + 32 * 3 + 3);

@@ -26,7 +26,7 @@ int lane_of(const Env::observation_type& o, int i) {
   return -1;
 }
 
-/// DESIGN.md's intention term of AV slot i, from the observation alone: X, lane and ramp
+/// The intention term (docs/semantics.md) of AV slot i, from the observation alone: X, lane and ramp
 /// from the features, the edge from X and the network's edge offsets.
 double expected_intention(const Env& env, const Env::observation_type& o, int i) {
   const auto& c = env.config();
@@ -145,7 +145,7 @@ TEST_CASE("rule-based episode: all 40 vehicles appear, ends with every AV gone, 
   CHECK(env.observation().mask.cast<int>().sum() == 0);
   check_metrics_match_log(env, log);
   const auto& m = env.metrics();
-  // LC2013 with the ramp in the route: most AVs exit at their ramp (SUMO.md: about 10.7 of
+  // LC2013 with the ramp in the route: most AVs exit at their ramp (measured: about 10.7 of
   // 20 in the reference's setting; this scenario's paper values give more).
   CHECK(m.own_ramp_exits >= 8);
   CHECK(m.wrong_ramp_exits == 0);

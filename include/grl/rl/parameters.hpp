@@ -29,7 +29,7 @@ struct AgentParameters {
   std::int64_t batch_size = 32;
   std::int64_t replay_capacity = 1'000'000;
   /// Updates start once the replay holds this many transitions. The paper is silent; the
-  /// reference's logged curves (shared/reference) show no loss before the 20000 random
+  /// reference's logged curves (docs/reference) show no loss before the 20000 random
   /// steps are over, so learning starts with the ε-greedy phase.
   std::int64_t replay_start_size = 20'000;
 
@@ -51,7 +51,7 @@ struct AgentParameters {
   std::uint64_t seed = 1;
 };
 
-/// The reference code's values where they differ from the paper (DESIGN.md, protocol table).
+/// The reference code's values where they differ from the paper (docs/semantics.md).
 inline AgentParameters reference_code_parameters(bool plain_dqn) {
   AgentParameters p;
   p.learning_rate = 1e-3;

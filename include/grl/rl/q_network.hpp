@@ -1,6 +1,5 @@
 #pragma once
-// The graph Q-network of the paper (Liu et al., GRL for mixed traffic; DESIGN.md "The
-// model"): node features -> encoder -> [GraphConv -> FC] ++ encoder (skip) -> policy MLP ->
+// The graph Q-network of the paper (Liu et al., GRL for mixed traffic; docs/architecture.md): node features -> encoder -> [GraphConv -> FC] ++ encoder (skip) -> policy MLP ->
 // head, Q rows of non-agent slots set to 0. Every width and layer is a template choice.
 
 #include <grl/graph/batch.hpp>
@@ -24,7 +23,7 @@
 
 namespace grl {
 
-/// The reference network of DESIGN.md (and the paper's TorchGRL code). Derive from it and
+/// The paper's reference network (as in its TorchGRL code). Derive from it and
 /// override a member to change one block, e.g.
 ///   struct Wide : ReferenceArchitecture { using policy = Layers<Dense<64>, Dense<64>>; };
 struct ReferenceArchitecture {

@@ -1,5 +1,5 @@
 #pragma once
-// Per-agent TD targets and losses of the DQN family (DESIGN.md "targets"). Rows of every Q
+// Per-agent TD targets and losses of the DQN family (docs/semantics.md). Rows of every Q
 // matrix are b*N + n (graph b, slot n), columns the A actions. For slot i of graph b with
 // mask_i(s) = 1:
 //   y_i = r_b,i + γ (1 − done_b) m'_i · bootstrap_i,

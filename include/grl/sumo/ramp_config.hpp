@@ -1,5 +1,5 @@
 #pragma once
-// Run-time values of the ramp scenario (DESIGN.md protocol table). Free of libsumo so that
+// Run-time values of the ramp scenario (docs/semantics.md). Free of libsumo so that
 // configuration code and its tests build without SUMO; the adapter is <grl/sumo/ramp_env.hpp>.
 
 #include <array>
@@ -71,10 +71,10 @@ struct RampScenarioConfig {
   std::string netconvert = "netconvert";  ///< program that builds the network (PATH lookup)
 };
 
-/// DESIGN.md's `paper` preset (the default).
+/// The `paper` preset (the default).
 inline RampScenarioConfig paper_preset() { return RampScenarioConfig{}; }
 
-/// DESIGN.md's `reference_code` preset: the TorchGRL/FLOW values.
+/// The `reference_code` preset: the TorchGRL/FLOW values.
 inline RampScenarioConfig reference_code_preset() {
   RampScenarioConfig c;
   c.hv_max_speed = 10.0;

@@ -1,5 +1,5 @@
 #pragma once
-// The libsumo adapter: SUMO's two-off-ramp highway as a GraphEnvironment (DESIGN.md).
+// The libsumo adapter: SUMO's two-off-ramp highway as a GraphEnvironment (docs/architecture.md).
 // Each step: AV lane-change actions -> Simulation::step -> departures/arrivals -> per-slot
 // state from libsumo's getters -> graph tensors and the four reward terms.
 
