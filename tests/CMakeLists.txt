@@ -11,6 +11,8 @@ function(grl_add_doctest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE grl::grl grl_doctest_main ${ARG_LIBS})
+  # tests/support: helpers every suite may use (scratch_dir.hpp).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   grl_target_options(${name})
   set(_props)
   if(ARG_LABELS)

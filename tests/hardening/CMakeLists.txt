@@ -7,7 +7,6 @@ if(GRL_HAVE_SUMO)
   grl_add_doctest(hardening_simulator SOURCES test_simulator_faults.cpp LIBS grl::sumo
     LABELS "hardening;sumo")
   target_include_directories(hardening_simulator PRIVATE ${PROJECT_SOURCE_DIR}/tests/sumo)
-  target_compile_definitions(hardening_simulator PRIVATE GRL_HARDENING_WORK="${CMAKE_CURRENT_BINARY_DIR}/work")
 endif()
 
 find_package(CLI11 CONFIG QUIET)

@@ -3,6 +3,7 @@
 // vehicle and what was expected, never a crash or a silently dropped vehicle.
 
 #include "lsan_suppressions.hpp"
+#include "scratch_dir.hpp"
 #include "tamper_routes.hpp"
 
 #include <grl/sumo.hpp>
@@ -19,7 +20,7 @@ using Env = grl::sumo::PaperRampEnvironment;
 
 grl::sumo::RampScenarioConfig config(const std::string& name) {
   auto c = grl::sumo::paper_preset();
-  c.work_dir = std::string(GRL_HARDENING_WORK) + "/" + name;
+  c.work_dir = grl_test::scratch_path(name).string();
   c.warmup_steps = 20;
   return c;
 }

@@ -2,6 +2,7 @@
 // (round trip, another network, another target rule, damaged files) and parameter checks.
 
 #include "agent_test_util.hpp"
+#include "scratch_dir.hpp"
 
 #include <doctest/doctest.h>
 
@@ -50,7 +51,8 @@ Trace run(std::uint64_t seed, int steps) {
   return t;
 }
 
-fs::path temp_file(const std::string& name) { return fs::temp_directory_path() / name; }
+/// In this process's scratch directory: test cases running at once never share a file.
+fs::path temp_file(const std::string& name) { return grl_test::scratch_path(name); }
 
 /// Hyper-parameters are not part of a checkpoint (they are the run's configuration), so a
 /// loader is built with the same ones; only the seed differs.

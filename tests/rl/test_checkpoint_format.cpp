@@ -2,6 +2,8 @@
 // damaged file (truncated at any byte, bad magic, bad version, flipped bytes, lying lengths)
 // failing with a CheckpointError that says what is wrong.
 
+#include "scratch_dir.hpp"
+
 #include <grl/io/checkpoint.hpp>
 
 #include <doctest/doctest.h>
@@ -33,7 +35,8 @@ CheckpointReader parse(std::vector<std::byte> bytes) {
   return CheckpointReader(std::move(bytes), "test");
 }
 
-fs::path temp_path(const char* name) { return fs::temp_directory_path() / name; }
+/// In this process's scratch directory: test cases running at once never share a file.
+fs::path temp_path(const char* name) { return grl_test::scratch_path(name); }
 
 /// A payload with a correct checksum (so parsing reaches the lengths) built by hand.
 std::vector<std::byte> with_payload(const grl::io::ByteWriter& payload) {

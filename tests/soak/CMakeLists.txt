@@ -2,6 +2,5 @@
 # against real SUMO, with resident memory growth bounded. Label `soak`; ~10 s in Release.
 if(GRL_HAVE_SUMO)
   grl_add_doctest(soak SOURCES test_soak.cpp LIBS grl::sumo LABELS "soak;sumo")
-  target_compile_definitions(soak PRIVATE GRL_SOAK_WORK="${CMAKE_CURRENT_BINARY_DIR}/work")
   target_include_directories(soak PRIVATE ${PROJECT_SOURCE_DIR}/tests/sumo)
 endif()

@@ -6,6 +6,7 @@
 // not asserted there; LeakSanitizer checks the same runs for leaks instead.
 
 #include "lsan_suppressions.hpp"
+#include "scratch_dir.hpp"
 
 #include <grl/rl/agents.hpp>
 #include <grl/sumo.hpp>
@@ -43,7 +44,7 @@ std::int64_t resident_bytes() {
 /// Short episodes: 20 warm-up steps (vehicles enter from t = 1 s), 30 agent steps.
 grl::sumo::RampScenarioConfig short_config() {
   auto c = grl::sumo::paper_preset();
-  c.work_dir = std::string(GRL_SOAK_WORK);
+  c.work_dir = grl_test::scratch_path("soak").string();
   c.warmup_steps = 20;
   c.horizon = 30;
   return c;

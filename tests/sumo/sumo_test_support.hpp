@@ -1,8 +1,9 @@
 #pragma once
-// Shared set-up of the real-SUMO tests: a per-test work directory below the build tree and a
+// Shared set-up of the real-SUMO tests: a per-test work directory of the process's own and a
 // deterministic random action source.
 
 #include "lsan_suppressions.hpp"
+#include "scratch_dir.hpp"
 
 #include <grl/sumo.hpp>
 
@@ -14,11 +15,12 @@ namespace grl_test {
 
 using Env = grl::sumo::PaperRampEnvironment;
 
-/// Paper preset with its files in <build>/tests/sumo/work/<name>.
+/// Paper preset with its files in <process scratch>/<name>: the same directory for the same
+/// name within a process (so the netconvert cache is seen again), never another process's.
 inline grl::sumo::RampScenarioConfig sumo_config(const std::string& name,
                                                  grl::sumo::ControlMode mode = grl::sumo::ControlMode::rl) {
   grl::sumo::RampScenarioConfig c = grl::sumo::paper_preset();
-  c.work_dir = std::string(GRL_SUMO_TEST_WORK) + "/" + name;
+  c.work_dir = scratch_path(name).string();
   c.mode = mode;
   return c;
 }

@@ -62,7 +62,7 @@ TEST_CASE("netconvert failing: the message quotes its log") {
 }
 
 TEST_CASE("work directory not writable: the message names the directory") {
-  const std::string base = std::string(GRL_SUMO_TEST_WORK) + "/errors_workdir";
+  const std::string base = grl_test::scratch_path("errors_workdir").string();
   std::filesystem::create_directories(base);
   std::ofstream(base + "/a_file") << "x";
   auto c = grl_test::sumo_config("errors_workdir");

@@ -1,6 +1,8 @@
 #pragma once
 // Helpers of the grl-train program tests: run it, read its files, fresh directories.
 
+#include "scratch_dir.hpp"
+
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -82,13 +84,8 @@ inline std::vector<std::string> split(const std::string& line, char sep = ',') {
   return out;
 }
 
-/// An empty directory under the test's working directory.
-inline fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::current_path() / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+/// An empty directory of this process's own (removed at exit; see scratch_dir.hpp).
+inline fs::path fresh_dir(const std::string& name) { return fresh_scratch_dir(name); }
 
 /// A configuration small enough for a test: 300-step episodes (truncated), a tiny random
 /// phase and replay, updates from the first episode on.

@@ -1,5 +1,7 @@
 // grl::io metric logs: exact text of CSV and JSONL rows, flushing per row, resuming.
 
+#include "scratch_dir.hpp"
+
 #include <grl/io/metrics_log.hpp>
 
 #include <doctest/doctest.h>
@@ -23,12 +25,7 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::current_path() / ("metrics_log_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return grl_test::fresh_scratch_dir("metrics_log_" + name); }
 
 }  // namespace
 
