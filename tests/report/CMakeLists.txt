@@ -4,7 +4,7 @@ execute_process(COMMAND /usr/bin/python3 -c "import matplotlib"
 if(_grl_no_matplotlib EQUAL 0)
   add_test(NAME report:synthetic_sweep
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py
-            ${PROJECT_SOURCE_DIR}/scripts/report ${CMAKE_CURRENT_BINARY_DIR}/work)
+            ${PROJECT_SOURCE_DIR}/scripts/report)
   set_tests_properties(report:synthetic_sweep PROPERTIES LABELS report)
 else()
   message(STATUS "grl: report tests skipped (/usr/bin/python3 has no matplotlib)")

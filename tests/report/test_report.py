@@ -10,6 +10,7 @@ import shutil
 import statistics
 import subprocess
 import sys
+import tempfile
 
 COLUMNS = ["episode", "reward", "reward_intention", "reward_speed", "penalty_lane_change",
            "penalty_collision", "loss", "average_q", "steps", "own_ramp_exits", "wrong_exits",
@@ -84,9 +85,7 @@ def table_rows(md, title):
     return rows
 
 
-def main():
-    script, work = sys.argv[1], sys.argv[2]
-    shutil.rmtree(work, ignore_errors=True)
+def run(script, work):
     sweep = os.path.join(work, "sweep")
     rng = random.Random(7)
     data = {}
@@ -152,6 +151,16 @@ def main():
     r = subprocess.run([sys.executable, script, empty], capture_output=True, text=True)
     assert r.returncode == 1 and "no runs" in r.stderr, r
     print("report test: ok")
+
+
+def main():
+    # A directory of this process's own (under TMPDIR), removed afterwards: parallel runs and
+    # other build trees never share it.
+    work = tempfile.mkdtemp(prefix="grl-test-report-")
+    try:
+        run(sys.argv[1], work)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
 
 
 if __name__ == "__main__":

@@ -13,7 +13,7 @@ endif()
 # scripts/sweep with a stand-in grl-train (the grid, skipping, resuming, failures).
 add_test(NAME train:sweep_script
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep.py
-          ${PROJECT_SOURCE_DIR}/scripts/sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep_work)
+          ${PROJECT_SOURCE_DIR}/scripts/sweep)
 set_tests_properties(train:sweep_script PROPERTIES LABELS train)
 
 # The program itself (built only with SUMO, CLI11 and nlohmann-json; see examples/).

@@ -7,6 +7,7 @@ import shutil
 import stat
 import subprocess
 import sys
+import tempfile
 
 FAKE = """#!/bin/sh
 # Stand-in grl-train: records its arguments, then behaves as the run's seed asks.
@@ -18,10 +19,7 @@ touch "$out/done"
 """
 
 
-def main():
-    script, work = sys.argv[1], sys.argv[2]
-    shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(work)
+def run(script, work):
     fake = os.path.join(work, "fake-grl-train")
     with open(fake, "w") as f:
         f.write(FAKE)
@@ -53,6 +51,16 @@ def main():
     assert r.returncode == 0, r
     assert "6 runs to do, 12 already complete" in r.stdout, r.stdout
     print("sweep test: ok")
+
+
+def main():
+    # A directory of this process's own (under TMPDIR), removed afterwards: parallel runs and
+    # other build trees never share it.
+    work = tempfile.mkdtemp(prefix="grl-test-sweep-")
+    try:
+        run(sys.argv[1], work)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
 
 
 if __name__ == "__main__":
