@@ -8,10 +8,14 @@
 
 #include <benchmark/benchmark.h>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <random>
+#include <string>
+#include <system_error>
 
 namespace {
 
@@ -21,9 +25,25 @@ double seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+/// The scenario files' folder: grl-bench-sumo-<pid> under the temp directory, removed at exit.
+/// Per process, so two grl-bench runs at once (two build trees, two users) never share files.
+struct WorkDir {
+  std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("grl-bench-sumo-" + std::to_string(::getpid()));
+  WorkDir() {
+    std::filesystem::remove_all(path);  // with this pid: a dead run's leftover
+    std::filesystem::create_directories(path);
+  }
+  ~WorkDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
 grl::sumo::RampScenarioConfig bench_config() {
+  static const WorkDir work;  // one for all benchmarks: the network is generated once
   auto c = grl::sumo::paper_preset();
-  c.work_dir = (std::filesystem::temp_directory_path() / "grl-bench-sumo").string();
+  c.work_dir = work.path.string();
   return c;
 }
 

@@ -10,8 +10,10 @@
 // Slots are stable for the episode: the k-th HV to depart is slot k, the k-th AV slot 20+k.
 // In ControlMode::rule_based the AVs keep SUMO's LC2013 lane changing with their ramp in the
 // route, so the actions passed to step() are ignored: this is the paper's baseline.
-// Scenario files are generated in the build tree (GRL_EXAMPLE_WORK). Exit 1 unless the
-// episode ends with every AV gone.
+// Scenario files are generated in a folder of this run's own below the build tree
+// (work_dir.hpp). Exit 1 unless the episode ends with every AV gone.
+
+#include "work_dir.hpp"
 
 #include <grl/sumo.hpp>
 
@@ -51,7 +53,8 @@ void print_tensors(const Env& env) {
 int main() {
   grl::sumo::RampScenarioConfig config = grl::sumo::paper_preset();
   config.mode = grl::sumo::ControlMode::rule_based;
-  config.work_dir = GRL_EXAMPLE_WORK;  // a folder below the build tree
+  const example::WorkDir work;  // below the build tree; removed at the end
+  config.work_dir = work.string();
   Env env(config);
 
   env.reset(/*seed=*/1);

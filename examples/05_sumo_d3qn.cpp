@@ -8,7 +8,10 @@
 // here (the paper: 150 episodes, 20000 random steps, see grl-train for the full protocol).
 // Per episode the program prints the return, the agent's statistics (updates, mean loss,
 // average max-Q) and the task metrics; it exits 1 unless updates ran with finite losses.
-// Scenario files are generated in the build tree (GRL_EXAMPLE_WORK).
+// Scenario files are generated in a folder of this run's own below the build tree
+// (work_dir.hpp).
+
+#include "work_dir.hpp"
 
 #include <grl/sumo.hpp>
 
@@ -37,7 +40,8 @@ grl::AgentParameters short_run() {
 int main() {
   grl::sumo::RampScenarioConfig config = grl::sumo::paper_preset();
   config.mode = grl::sumo::ControlMode::rl;
-  config.work_dir = GRL_EXAMPLE_WORK;
+  const example::WorkDir work;  // below the build tree; removed at the end
+  config.work_dir = work.string();
   Env env(config);  // one libsumo simulation per process: one environment, reset per episode
   Agent agent(short_run());
 

@@ -8,11 +8,13 @@
 // touches neither the random stream nor the counters.
 //
 // The program trains a Double DQN on the SUMO-free LeaderLaneEnv (see example 03), saves it
-// below the build tree (GRL_EXAMPLE_WORK), loads it into a new agent, and checks that the
-// loaded agent acts exactly like the saved one and reaches 90% of the optimal return
-// (exit 1 otherwise). Then it shows the error for a checkpoint of another agent type.
+// in a folder of this run's own below the build tree (work_dir.hpp), loads it into a new
+// agent, and checks that the loaded agent acts exactly like the saved one and reaches 90% of
+// the optimal return (exit 1 otherwise). Then it shows the error for a checkpoint of another
+// agent type.
 
 #include "03_train_d3qn/leader_lane.hpp"  // FastParameters, run_episode (example 03)
+#include "work_dir.hpp"
 
 #include <grl/grl.hpp>
 
@@ -51,9 +53,8 @@ double evaluate(Agent& agent, int episodes, std::uint64_t& fingerprint) {
 }  // namespace
 
 int main() {
-  const std::filesystem::path dir = GRL_EXAMPLE_WORK;
-  std::filesystem::create_directories(dir);  // save() does not create folders
-  const std::filesystem::path file = dir / "double_dqn.grl";
+  const example::WorkDir work;  // save() does not create folders; this one exists
+  const std::filesystem::path file = work.path() / "double_dqn.grl";
 
   Agent trained{example::FastParameters{}};
   Env env;

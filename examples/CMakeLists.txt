@@ -3,7 +3,8 @@
 # "example". What an example needs is read from its includes: <grl/sumo.hpp> links grl::sumo
 # (and without SUMO the test is registered but reports "Skipped"); <benchmark/benchmark.h>
 # links Google Benchmark and runs with a tiny --benchmark_min_time. Files an example writes
-# (SUMO scenarios, checkpoints) go to GRL_EXAMPLE_WORK, below the build tree.
+# (SUMO scenarios, checkpoints) go to GRL_EXAMPLE_WORK/<pid>, below the build tree, removed
+# at the end (work_dir.hpp).
 file(GLOB _grl_examples CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/[0-9][0-9]_*.cpp)
 foreach(src IN LISTS _grl_examples)
   get_filename_component(name ${src} NAME_WE)

@@ -1,4 +1,7 @@
 # Downstream-user tests: the package as others consume it.
+# Their files stay below this build tree, one folder per test (so two build trees never meet),
+# not per process: package:install hands its prefix to the consumer tests as a fixture, and
+# ctest finishes a fixture's setup, repeats included, before the tests that require it start.
 set(_pkg_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(_common -DWORK=${_pkg_work} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
   -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCXX=${CMAKE_CXX_COMPILER}
