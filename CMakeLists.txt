@@ -14,6 +14,7 @@ set_property(CACHE GRL_WITH_SUMO PROPERTY STRINGS AUTO ON OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+include(cmake/GrlSuite.cmake)  # GRL_REQUIRE_ALL_TESTS, grl_missing()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
@@ -32,20 +33,26 @@ if(NOT _grl_with_sumo MATCHES "^(AUTO|ON|OFF|TRUE|FALSE|YES|NO|1|0)$")
   message(FATAL_ERROR "GRL_WITH_SUMO is '${GRL_WITH_SUMO}'; expected AUTO, ON or OFF")
 endif()
 set(GRL_HAVE_SUMO OFF)
+# Debian ships SUMOConfig.cmake (/usr/share/sumo/cmake) in sumo-tools, only a Recommends of
+# sumo: with sumo alone the headers and libsumocpp are there but CMake cannot find them.
+string(CONCAT _grl_sumo_hint
+  "SUMO's CMake package (SUMOConfig.cmake, target SUMO::libsumocpp) was not found: on "
+  "Debian it is in the package sumo-tools, besides sumo (scripts/install-deps installs "
+  "both); elsewhere set SUMO_DIR to the folder holding SUMOConfig.cmake")
 if(_grl_with_sumo STREQUAL "AUTO")
   find_package(SUMO CONFIG QUIET)
   if(TARGET SUMO::libsumocpp)
     set(GRL_HAVE_SUMO ON)
   else()
-    message(STATUS "grl: SUMO not found; grl::sumo is not built (GRL_WITH_SUMO=AUTO)")
+    grl_missing("${_grl_sumo_hint}. grl::sumo is not built (GRL_WITH_SUMO=AUTO)")
   endif()
 elseif(_grl_with_sumo MATCHES "^(ON|TRUE|YES|1)$")
   find_package(SUMO CONFIG QUIET)
   if(NOT TARGET SUMO::libsumocpp)
     message(FATAL_ERROR
-      "GRL_WITH_SUMO=ON but SUMO (libsumocpp, SUMOConfig.cmake) was not found. "
-      "Install it (Debian: apt-get install sumo) or set SUMO_DIR to the folder holding "
-      "SUMOConfig.cmake, or configure with -DGRL_WITH_SUMO=OFF.")
+      "GRL_WITH_SUMO=ON (as in the presets default, debug and asan), but ${_grl_sumo_hint}. "
+      "For a build without the SUMO parts configure with -DGRL_WITH_SUMO=OFF "
+      "-DGRL_REQUIRE_ALL_TESTS=OFF.")
   endif()
   set(GRL_HAVE_SUMO ON)
 endif()
@@ -55,7 +62,7 @@ if(GRL_HAVE_SUMO)
   add_library(grl::sumo ALIAS grl_sumo)
   set_target_properties(grl_sumo PROPERTIES EXPORT_NAME sumo)
   target_link_libraries(grl_sumo INTERFACE grl SUMO::libsumocpp)
-  message(STATUS "grl: building grl::sumo against SUMO ${SUMO_VERSION}")
+  message(STATUS "grl: building grl::sumo against SUMO::libsumocpp from ${SUMO_DIR}")
 endif()
 
 # ---- our own targets: warnings, never on the exported ones --------------------------

@@ -1,10 +1,11 @@
 # ---- numbered examples (issue 8): learners read them in order ----------------------
 # Each NN_name.cpp is one program and one smoke test, ctest name example:NN_name, label
 # "example". What an example needs is read from its includes: <grl/sumo.hpp> links grl::sumo
-# (and without SUMO the test is registered but reports "Skipped"); <benchmark/benchmark.h>
-# links Google Benchmark and runs with a tiny --benchmark_min_time. Files an example writes
-# (SUMO scenarios, checkpoints) go to GRL_EXAMPLE_WORK/<pid>, below the build tree, removed
-# at the end (work_dir.hpp).
+# (without SUMO configuring fails under GRL_REQUIRE_ALL_TESTS, as in the presets; otherwise
+# the test is registered but reports "Skipped"); <benchmark/benchmark.h> links Google
+# Benchmark and runs with a tiny --benchmark_min_time. Files an example writes (SUMO
+# scenarios, checkpoints) go to GRL_EXAMPLE_WORK/<pid>, below the build tree, removed at the
+# end (work_dir.hpp).
 file(GLOB _grl_examples CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/[0-9][0-9]_*.cpp)
 foreach(src IN LISTS _grl_examples)
   get_filename_component(name ${src} NAME_WE)
@@ -14,6 +15,7 @@ foreach(src IN LISTS _grl_examples)
   string(FIND "${_grl_example_text}" "<benchmark/benchmark.h>" _grl_needs_bench)
   set(_grl_args)
   if(_grl_needs_sumo GREATER -1 AND NOT GRL_HAVE_SUMO)
+    grl_missing("example ${name} needs SUMO and is not built (grl::sumo is not built, see GRL_WITH_SUMO)")
     if(GRL_BUILD_TESTS)
       # Registered anyway so the tour stays complete: ctest lists it as skipped, not passed.
       set(_grl_skip ${CMAKE_CURRENT_BINARY_DIR}/skip_without_sumo.cmake)
@@ -54,11 +56,9 @@ foreach(src IN LISTS _grl_examples)
 endforeach()
 
 # ---- grl-train, the main job (issue 6) ---------------------------------------------
-# Needs libsumo (grl::sumo), CLI11 and nlohmann-json; these two are grl-train's own
-# dependencies, never the core headers'.
-find_package(CLI11 CONFIG QUIET)
-find_package(nlohmann_json 3 CONFIG QUIET)
-if(GRL_HAVE_SUMO AND TARGET CLI11::CLI11 AND TARGET nlohmann_json::nlohmann_json)
+# Needs libsumo (grl::sumo), CLI11 and nlohmann-json (cmake/GrlSuite.cmake).
+grl_train_missing(_grl_train_missing)
+if(NOT _grl_train_missing)
   add_executable(grl-train grl-train/main.cpp)
   target_link_libraries(grl-train PRIVATE grl::grl grl::sumo CLI11::CLI11
                         nlohmann_json::nlohmann_json)
@@ -76,5 +76,5 @@ if(GRL_HAVE_SUMO AND TARGET CLI11::CLI11 AND TARGET nlohmann_json::nlohmann_json
     install(TARGETS grl-train)
   endif()
 else()
-  message(STATUS "grl: grl-train is not built (needs SUMO, CLI11 and nlohmann-json)")
+  grl_missing("grl-train, the main job, is not built: it needs ${_grl_train_missing}")
 endif()

@@ -3,6 +3,9 @@ include(doctest)
 
 add_library(grl_doctest_main STATIC doctest_main.cpp)
 target_link_libraries(grl_doctest_main PUBLIC doctest::doctest)
+if(GRL_REQUIRE_ALL_TESTS)
+  target_compile_definitions(grl_doctest_main PRIVATE GRL_REQUIRE_ALL_TESTS)
+endif()
 grl_target_options(grl_doctest_main)
 
 # grl_add_doctest(<name> SOURCES <file>... [LIBS <target>...] [LABELS <label>...])
@@ -45,6 +48,15 @@ function(grl_add_compile_fail name source)
 endfunction()
 
 add_subdirectory(package)
+
+# Under GRL_REQUIRE_ALL_TESTS every "not available" branch fails at configure time; this test
+# makes sure no test property can still turn a test into "Skipped" or "Disabled" at run time.
+if(GRL_REQUIRE_ALL_TESTS)
+  add_test(NAME suite:nothing_can_be_skipped
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_no_skips.py
+            ${CMAKE_CTEST_COMMAND} ${PROJECT_BINARY_DIR})
+  set_tests_properties(suite:nothing_can_be_skipped PROPERTIES LABELS suite)
+endif()
 
 # Suites (each file one concern). Added by the issues that bring the code.
 file(GLOB _grl_test_lists CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)

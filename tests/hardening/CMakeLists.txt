@@ -7,13 +7,13 @@ if(GRL_HAVE_SUMO)
   grl_add_doctest(hardening_simulator SOURCES test_simulator_faults.cpp LIBS grl::sumo
     LABELS "hardening;sumo")
   target_include_directories(hardening_simulator PRIVATE ${PROJECT_SOURCE_DIR}/tests/sumo)
+else()
+  grl_missing("hardening_simulator is not built: it needs SUMO (grl::sumo, see GRL_WITH_SUMO)")
 endif()
 
-find_package(CLI11 CONFIG QUIET)
-find_package(nlohmann_json 3 CONFIG QUIET)
 # The same condition as examples/ uses for grl-train (examples/ is added after tests/).
-if(GRL_HAVE_SUMO AND GRL_BUILD_EXAMPLES AND TARGET CLI11::CLI11
-   AND TARGET nlohmann_json::nlohmann_json)
+grl_train_missing(_grl_train_missing)
+if(NOT _grl_train_missing)
   grl_add_doctest(hardening_train SOURCES test_train_faults.cpp LABELS "hardening;sumo")
   # The program helpers of tests/train (run_grl_train, small_config, ...), read only.
   target_include_directories(hardening_train PRIVATE ${PROJECT_SOURCE_DIR}/tests/train)
@@ -25,4 +25,6 @@ if(GRL_HAVE_SUMO AND GRL_BUILD_EXAMPLES AND TARGET CLI11::CLI11
   target_include_directories(hardening_config_findings PRIVATE ${PROJECT_SOURCE_DIR}/tests/train)
   target_compile_definitions(hardening_config_findings PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>")
   add_dependencies(hardening_config_findings grl-train)
+else()
+  grl_missing("hardening_train and hardening_config_findings are not built: grl-train needs ${_grl_train_missing}")
 endif()

@@ -8,6 +8,8 @@ if(TARGET nlohmann_json::nlohmann_json)
   grl_add_doctest(train_config SOURCES test_config.cpp
     LIBS nlohmann_json::nlohmann_json LABELS train)
   target_include_directories(train_config PRIVATE ${PROJECT_SOURCE_DIR}/examples/grl-train)
+else()
+  grl_missing("train_config is not built: it needs nlohmann_json 3 (nlohmann_jsonConfig.cmake, Debian package nlohmann-json3-dev)")
 endif()
 
 # scripts/sweep with a stand-in grl-train (the grid, skipping, resuming, failures).
@@ -17,13 +19,14 @@ add_test(NAME train:sweep_script
 set_tests_properties(train:sweep_script PROPERTIES LABELS train)
 
 # The program itself (built only with SUMO, CLI11 and nlohmann-json; see examples/).
-find_package(CLI11 CONFIG QUIET)
-if(GRL_HAVE_SUMO AND TARGET CLI11::CLI11 AND TARGET nlohmann_json::nlohmann_json
-   AND GRL_BUILD_EXAMPLES)
+grl_train_missing(_grl_train_missing)
+if(NOT _grl_train_missing)
   foreach(_suite cli end_to_end)
     grl_add_doctest(train_${_suite} SOURCES test_${_suite}.cpp
       LIBS nlohmann_json::nlohmann_json LABELS train)
     target_compile_definitions(train_${_suite} PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>")
     add_dependencies(train_${_suite} grl-train)
   endforeach()
+else()
+  grl_missing("train_cli and train_end_to_end are not built: grl-train needs ${_grl_train_missing}")
 endif()
