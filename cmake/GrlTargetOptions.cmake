@@ -2,7 +2,9 @@
 # the exported grl::grl / grl::sumo targets.
 
 option(GRL_WARNINGS_AS_ERRORS "Treat warnings on grl's own targets as errors" OFF)
-option(GRL_NATIVE "Compile grl's own benchmarks and grl-train for this CPU (-march=native)" ON)
+# OFF by default so that a packager's or a vendoring project's grl-train runs on any x86-64;
+# the `default` preset turns it on for the local main job and the benchmarks.
+option(GRL_NATIVE "Compile grl's own benchmarks and grl-train for this CPU (-march=native)" OFF)
 
 function(grl_target_options target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
@@ -11,10 +13,14 @@ function(grl_target_options target)
   endif()
 endfunction()
 
-# For the programs whose speed we report: built for the machine they run on.
+# For the programs whose speed we report: built for the machine they run on when GRL_NATIVE
+# is on. GRL_MARCH_NATIVE (0 or 1) lets a program record which (grl-train's meta.json).
 function(grl_fast_target target)
   grl_target_options(${target})
   if(GRL_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
+    target_compile_definitions(${target} PRIVATE GRL_MARCH_NATIVE=1)
+  else()
+    target_compile_definitions(${target} PRIVATE GRL_MARCH_NATIVE=0)
   endif()
 endfunction()

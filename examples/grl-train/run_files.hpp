@@ -68,6 +68,25 @@ inline ordered_json make_meta(const TrainConfig& c, const std::vector<std::strin
   m["preset"] = c.preset;
   m["seed"] = c.seed;
   m["num_av"] = num_av;
+  // The build: timings of runs compare only between the same compiler and -march choice.
+  // Ids as CMake spells them (CMAKE_CXX_COMPILER_ID); GRL_MARCH_NATIVE comes from
+  // grl_fast_target (cmake/GrlTargetOptions.cmake), null when built some other way.
+#if defined(__clang__)
+  m["compiler"] = {{"id", "Clang"}, {"version", std::to_string(__clang_major__) + "." +
+                                                    std::to_string(__clang_minor__) + "." +
+                                                    std::to_string(__clang_patchlevel__)}};
+#elif defined(__GNUC__)
+  m["compiler"] = {{"id", "GNU"}, {"version", std::to_string(__GNUC__) + "." +
+                                                  std::to_string(__GNUC_MINOR__) + "." +
+                                                  std::to_string(__GNUC_PATCHLEVEL__)}};
+#else
+  m["compiler"] = nullptr;
+#endif
+#ifdef GRL_MARCH_NATIVE
+  m["march_native"] = GRL_MARCH_NATIVE != 0;
+#else
+  m["march_native"] = nullptr;
+#endif
   m["start_time"] = utc_now();
   m["command_line"] = argv;
   m["resumed_at"] = ordered_json::array();

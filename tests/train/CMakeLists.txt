@@ -27,6 +27,11 @@ if(NOT _grl_train_missing)
     target_compile_definitions(train_${_suite} PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>")
     add_dependencies(train_${_suite} grl-train)
   endforeach()
+  # What meta.json must record about this build (the compiler is the one building grl-train).
+  target_compile_definitions(train_end_to_end PRIVATE
+    GRL_TEST_COMPILER_ID="${CMAKE_CXX_COMPILER_ID}"
+    GRL_TEST_COMPILER_VERSION="${CMAKE_CXX_COMPILER_VERSION}"
+    GRL_TEST_MARCH_NATIVE=$<BOOL:${GRL_NATIVE}>)
 else()
   grl_missing("train_cli and train_end_to_end are not built: grl-train needs ${_grl_train_missing}")
 endif()

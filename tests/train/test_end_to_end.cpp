@@ -103,6 +103,9 @@ void check_run(const std::string& algo) {
   CHECK(meta.at("sumo_version").get<std::string>().find("SUMO") == 0);
   CHECK(meta.at("start_time").get<std::string>().size() == 20);
   CHECK(meta.contains("git_commit"));
+  CHECK(meta.at("compiler") == nlohmann::json({{"id", GRL_TEST_COMPILER_ID},
+                                               {"version", GRL_TEST_COMPILER_VERSION}}));
+  CHECK(meta.at("march_native") == static_cast<bool>(GRL_TEST_MARCH_NATIVE));
   const auto done = nlohmann::json::parse(slurp(run / "done"));
   CHECK(done.at("seconds").at("episodes").get<double>() > 0);
   // Not a terminal: one plain line per episode.
