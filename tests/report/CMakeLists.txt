@@ -5,8 +5,8 @@ execute_process(COMMAND /usr/bin/python3 -c "import matplotlib, numpy"
 if(_grl_no_matplotlib EQUAL 0)
   add_test(NAME report:synthetic_sweep
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py
-            ${PROJECT_SOURCE_DIR}/scripts/report ${CMAKE_CURRENT_BINARY_DIR}/work)
+            ${PROJECT_SOURCE_DIR}/scripts/report)
   set_tests_properties(report:synthetic_sweep PROPERTIES LABELS report)
 else()
-  message(STATUS "grl: report tests skipped (/usr/bin/python3 lacks matplotlib or numpy)")
+  grl_missing("report:synthetic_sweep is not registered: /usr/bin/python3 lacks matplotlib or numpy (Debian packages python3-matplotlib, python3-numpy)")
 endif()

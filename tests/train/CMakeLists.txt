@@ -8,18 +8,19 @@ if(TARGET nlohmann_json::nlohmann_json)
   grl_add_doctest(train_config SOURCES test_config.cpp
     LIBS nlohmann_json::nlohmann_json LABELS train)
   target_include_directories(train_config PRIVATE ${PROJECT_SOURCE_DIR}/examples/grl-train)
+else()
+  grl_missing("train_config is not built: it needs nlohmann_json 3 (nlohmann_jsonConfig.cmake, Debian package nlohmann-json3-dev)")
 endif()
 
 # scripts/sweep with a stand-in grl-train (the grid, skipping, resuming, failures).
 add_test(NAME train:sweep_script
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep.py
-          ${PROJECT_SOURCE_DIR}/scripts/sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep_work)
+          ${PROJECT_SOURCE_DIR}/scripts/sweep)
 set_tests_properties(train:sweep_script PROPERTIES LABELS train)
 
 # The program itself (built only with SUMO, CLI11 and nlohmann-json; see examples/).
-find_package(CLI11 CONFIG QUIET)
-if(GRL_HAVE_SUMO AND TARGET CLI11::CLI11 AND TARGET nlohmann_json::nlohmann_json
-   AND GRL_BUILD_EXAMPLES)
+grl_train_missing(_grl_train_missing)
+if(NOT _grl_train_missing)
   foreach(_suite cli end_to_end)
     grl_add_doctest(train_${_suite} SOURCES test_${_suite}.cpp
       LIBS nlohmann_json::nlohmann_json LABELS train)
@@ -27,4 +28,11 @@ if(GRL_HAVE_SUMO AND TARGET CLI11::CLI11 AND TARGET nlohmann_json::nlohmann_json
                                GRL_PROBE_EXE="$<TARGET_FILE:grl-probe>")
     add_dependencies(train_${_suite} grl-train grl-probe)
   endforeach()
+  # What meta.json must record about this build (the compiler is the one building grl-train).
+  target_compile_definitions(train_end_to_end PRIVATE
+    GRL_TEST_COMPILER_ID="${CMAKE_CXX_COMPILER_ID}"
+    GRL_TEST_COMPILER_VERSION="${CMAKE_CXX_COMPILER_VERSION}"
+    GRL_TEST_MARCH_NATIVE=$<BOOL:${GRL_NATIVE}>)
+else()
+  grl_missing("train_cli and train_end_to_end are not built: grl-train needs ${_grl_train_missing}")
 endif()

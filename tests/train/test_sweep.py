@@ -189,7 +189,9 @@ def check_slurm(slurm, fake, sweep):
 
 
 def main():
-    script, work = sys.argv[1], sys.argv[2]
+    # A directory of this process's own (under TMPDIR unless one is given), removed at the end.
+    script = sys.argv[1]
+    work = sys.argv[2] if len(sys.argv) > 2 else tempfile.gettempdir()
     os.makedirs(work, exist_ok=True)
     tmp = tempfile.mkdtemp(prefix="sweep-", dir=work)
     try:
