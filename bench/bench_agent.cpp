@@ -1,4 +1,4 @@
-// Agent and replay benchmarks (issue 4): BM_Act/<agent> (one 40-node graph → actions),
+// Agent and replay benchmarks: BM_Act/<agent> (one 40-node graph → actions),
 // BM_Update/<agent> (one full update on batch 32: sampling, forward, targets, backward, Adam,
 // target sync), BM_Replay_Push, BM_Replay_Sample (counter bytes_per_transition).
 // Run: grl-bench --benchmark_filter='BM_(Act|Update|Replay)' --benchmark_min_time=0.2

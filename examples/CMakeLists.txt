@@ -1,4 +1,4 @@
-# ---- numbered examples (issue 8): learners read them in order ----------------------
+# ---- numbered examples: learners read them in order ------------------------------
 # Each NN_name.cpp is one program and one smoke test, ctest name example:NN_name, label
 # "example". What an example needs is read from its includes: <grl/sumo.hpp> links grl::sumo
 # (without SUMO configuring fails under GRL_REQUIRE_ALL_TESTS, as in the presets; otherwise
@@ -55,7 +55,7 @@ foreach(src IN LISTS _grl_examples)
   endif()
 endforeach()
 
-# ---- grl-train, the main job (issue 6) ---------------------------------------------
+# ---- grl-train, the main job ---------------------------------------------------------
 # Needs libsumo (grl::sumo), CLI11 and nlohmann-json (cmake/GrlSuite.cmake).
 grl_train_missing(_grl_train_missing)
 if(NOT _grl_train_missing)

@@ -1,7 +1,7 @@
 #pragma once
 // grl-train's configuration: the run's values in one struct, the presets, and the JSON
 // mapping with validation. A bad value is rejected before anything is written, with a
-// message naming the key, the value and the allowed range (issue 7).
+// message naming the key, the value and the allowed range.
 
 #include <grl/rl/parameters.hpp>
 #include <grl/sumo/ramp_config.hpp>

@@ -1,4 +1,4 @@
-# libFuzzer harnesses (issue 7): the checkpoint reader and grl-train's config parser.
+# libFuzzer harnesses: the checkpoint reader and grl-train's config parser.
 # Off by default and clang-only, so the default (gcc) build does not see them. scripts/fuzz
 # configures build/fuzz with clang++ and GRL_BUILD_FUZZERS=ON, builds these and runs each
 # for a bounded time. In that build, ctest's label `fuzz` replays the committed corpus.

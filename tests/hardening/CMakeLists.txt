@@ -1,4 +1,4 @@
-# Hardening (issue 7): faults seen from outside grl-train (environment, PATH, SIGKILL) and
+# Hardening: faults seen from outside grl-train (environment, PATH, SIGKILL) and
 # the checkpoint fuzzer's findings as regression tests. Label `hardening`.
 grl_add_doctest(hardening_checkpoint SOURCES test_checkpoint_findings.cpp LABELS hardening)
 target_include_directories(hardening_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/tests/fuzz)
@@ -20,7 +20,7 @@ if(NOT _grl_train_missing)
   target_compile_definitions(hardening_train PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>")
   add_dependencies(hardening_train grl-train)
 
-  # The config fuzzer's findings in examples/grl-train/config.hpp (fixed in cb54ceb).
+  # The config fuzzer's findings in examples/grl-train/config.hpp (docs/reliability.md).
   grl_add_doctest(hardening_config_findings SOURCES test_config_findings.cpp LABELS hardening)
   target_include_directories(hardening_config_findings PRIVATE ${PROJECT_SOURCE_DIR}/tests/train)
   target_compile_definitions(hardening_config_findings PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>")

@@ -1,4 +1,4 @@
-# grl-train (issue 6): configuration, metric logs, and end-to-end runs of the program.
+# grl-train: configuration, metric logs, and end-to-end runs of the program.
 find_package(nlohmann_json 3 CONFIG QUIET)
 
 grl_add_doctest(train_metrics_log SOURCES test_metrics_log.cpp LABELS train)

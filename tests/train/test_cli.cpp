@@ -1,6 +1,6 @@
 // grl-train refuses bad input: every invalid configuration exits with status 2, names the
 // key in its message and writes nothing; unusable checkpoints exit with status 3 and leave
-// the run as it was (issues 6 and 7).
+// the run as it was.
 
 #include "run_program.hpp"
 

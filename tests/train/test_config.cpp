@@ -1,5 +1,5 @@
 // grl-train's configuration: presets, precedence, JSON round trip, and every rejected value
-// named by key, value and range (issues 6 and 7).
+// named by key, value and range.
 
 #include "config.hpp"
 

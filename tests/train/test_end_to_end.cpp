@@ -1,5 +1,5 @@
-// grl-train end to end on a small SUMO scenario: every agent and the baseline produce the
-// files and columns issue 6 names with finite values, and an interrupted run (by
+// grl-train end to end on a small SUMO scenario: every agent and baseline produces the
+// documented files and columns with finite values, and an interrupted run (by
 // --stop-after or by SIGTERM) resumed from its checkpoint produces the same rows as an
 // uninterrupted one.
 
