@@ -1,6 +1,7 @@
 #pragma once
 // The policy slots of layers and networks: activation, bias, capability (trainable or
-// forward-only), aggregation form, layer specifications and bound layers. Every slot is a
+// forward-only), aggregation form, head and neighbourhood reductions, GraphSage's root and
+// normalisation options, layer specifications and bound layers. Every slot is a
 // named type checked by a concept, so a wrong type is reported at the user's line.
 
 #include <grl/graph/adjacency.hpp>
@@ -36,16 +37,63 @@ template <class B>
 concept BiasPolicy = std::same_as<B, WithBias> || std::same_as<B, NoBias>;
 
 // ---- graph aggregation form ---------------------------------------------------------
-/// Â·X with Â as dense N x N blocks per graph.
+/// The adjacency as dense N x N blocks per graph (GraphConv: Â·X; GraphAttention and
+/// GraphSage read its pattern, the entries != 0).
 struct DenseAggregation {
   static constexpr const char* name = "dense";
 };
-/// Â·X with Â in CSR form (cost proportional to the edges).
+/// The adjacency in CSR form (cost proportional to the edges).
 struct SparseAggregation {
   static constexpr const char* name = "csr";
 };
 template <class A>
 concept AggregationPolicy = std::same_as<A, DenseAggregation> || std::same_as<A, SparseAggregation>;
+
+// ---- reductions: attention heads and neighbourhoods ------------------------------------
+/// Attention heads side by side: Heads x (Out / Heads) columns (PyG GATConv concat=True).
+struct Concat {
+  static constexpr const char* name = "concat";
+};
+/// The mean: of the attention heads (PyG GATConv concat=False), or of a node's neighbours
+/// (PyG SAGEConv aggr="mean").
+struct Mean {
+  static constexpr const char* name = "mean";
+};
+/// The sum of a node's neighbours (PyG SAGEConv aggr="add").
+struct Sum {
+  static constexpr const char* name = "sum";
+};
+/// How GraphAttention joins its heads.
+template <class C>
+concept HeadCombination = std::same_as<C, Concat> || std::same_as<C, Mean>;
+/// How GraphSage reduces a node's neighbour features.
+template <class R>
+concept NeighbourReduction = std::same_as<R, Mean> || std::same_as<R, Sum>;
+
+// ---- GraphSage's root term and output normalisation -----------------------------------
+/// out += x_i · W_root (PyG SAGEConv root_weight=True).
+struct RootWeight {
+  static constexpr bool enabled = true;
+  static constexpr const char* name = "root";
+};
+/// Only the neighbour term (root_weight=False).
+struct NoRootWeight {
+  static constexpr bool enabled = false;
+  static constexpr const char* name = "noroot";
+};
+template <class R>
+concept RootPolicy = std::same_as<R, RootWeight> || std::same_as<R, NoRootWeight>;
+/// Each output row divided by its L2 norm (PyG SAGEConv normalize=True), before the activation.
+struct L2Normalize {
+  static constexpr bool enabled = true;
+  static constexpr const char* name = "l2norm";
+};
+struct NoNormalize {
+  static constexpr bool enabled = false;
+  static constexpr const char* name = "nonorm";
+};
+template <class N>
+concept NormalizePolicy = std::same_as<N, L2Normalize> || std::same_as<N, NoNormalize>;
 
 // ---- activation ---------------------------------------------------------------------
 /// An activation is applied elementwise; its derivative must be computable from the

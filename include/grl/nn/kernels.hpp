@@ -157,6 +157,33 @@ inline void csr_scatter_transposed(int rows, const int* row_ptr, const int* col,
   }
 }
 
+/// a[0:W] · b[0:W].
+template <int W, class S>
+inline S dot(const S* a, const S* b) {
+  using namespace Eigen::internal;
+  using P = detail::packet_for<S, W>;
+  constexpr int ps = detail::packet_size<P>;
+  if constexpr (ps == 1) {
+    S acc = S(0);
+    for (int j = 0; j < W; ++j) acc += a[j] * b[j];
+    return acc;
+  } else {
+    P acc = pmul(ploadu<P>(a), ploadu<P>(b));
+    for (int v = 1; v < W / ps; ++v) acc = pmadd(ploadu<P>(a + v * ps), ploadu<P>(b + v * ps), acc);
+    return predux(acc);
+  }
+}
+
+/// y[0:W] += alpha * x[0:W].
+template <int W, class S>
+inline void axpy(S alpha, const S* x, S* y) {
+  using namespace Eigen::internal;
+  using P = detail::packet_for<S, W>;
+  constexpr int ps = detail::packet_size<P>;
+  const P a = pset1<P>(alpha);
+  for (int v = 0; v < W / ps; ++v) pstoreu(y + v * ps, pmadd(a, ploadu<P>(x + v * ps), ploadu<P>(y + v * ps)));
+}
+
 /// C[0:M, 0:W] (row-major, ldc) = 0.
 template <int W, class S>
 inline void set_zero(int M, S* C, std::ptrdiff_t ldc) {

@@ -7,6 +7,7 @@
 #include <grl/nn/chain.hpp>
 #include <grl/nn/concepts.hpp>
 #include <grl/nn/dense.hpp>
+#include <grl/nn/graph_attention.hpp>
 #include <grl/nn/graph_conv.hpp>
 #include <grl/nn/parameter_store.hpp>
 #include <grl/nn/random.hpp>
