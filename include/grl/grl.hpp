@@ -9,6 +9,7 @@
 #include <grl/graph/batch.hpp>
 #include <grl/nn/network.hpp>
 #include <grl/nn/graph_attention.hpp>
+#include <grl/nn/graph_sage.hpp>
 #include <grl/nn/optimizer.hpp>
 #include <grl/nn/parameters.hpp>
 #include <grl/rl/q_network.hpp>

@@ -1,6 +1,7 @@
 grl_add_doctest(nn_kernels SOURCES test_kernels.cpp LABELS nn)
 grl_add_doctest(nn_layers SOURCES test_dense.cpp test_graph_conv.cpp LABELS nn)
-grl_add_doctest(nn_graph_layers SOURCES test_graph_attention.cpp test_graph_attention_gradients.cpp LABELS nn)
+grl_add_doctest(nn_graph_layers SOURCES test_graph_attention.cpp test_graph_attention_gradients.cpp
+                test_graph_sage.cpp LABELS nn)
 grl_add_doctest(nn_chain SOURCES test_chain.cpp LABELS nn)
 grl_add_doctest(nn_optimizer SOURCES test_optimizer.cpp test_init.cpp LABELS nn)
 

@@ -9,6 +9,7 @@
 #include <grl/nn/dense.hpp>
 #include <grl/nn/graph_attention.hpp>
 #include <grl/nn/graph_conv.hpp>
+#include <grl/nn/graph_sage.hpp>
 #include <grl/nn/parameter_store.hpp>
 #include <grl/nn/random.hpp>
 
