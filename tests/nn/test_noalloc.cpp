@@ -1,5 +1,6 @@
-// After construction, forward, backward, optimizer steps and batch filling allocate nothing:
-// every operator new is counted and Eigen's malloc guard (EIGEN_RUNTIME_NO_MALLOC) asserts.
+// After construction, forward, backward, optimizer steps and batch filling allocate nothing
+// (GraphConv, GraphAttention and GraphSage networks): every operator new is counted and
+// Eigen's malloc guard (EIGEN_RUNTIME_NO_MALLOC) asserts.
 
 #include "alloc_counter.hpp"
 #include "graph_fixtures.hpp"
@@ -50,7 +51,40 @@ TEST_CASE("forward, backward and Adam allocate nothing after construction") {
   CHECK(guard.stop() == 0);
 }
 
-TEST_CASE("the allocation counter sees allocations (the test above can fail)") {
+namespace {
+// Every form of the pattern-reading graph layers: attention with Mean and Concat heads, dense
+// and CSR; GraphSage with mean and sum, root weight or not, L2 normalised.
+using Attention = Layers<Dense<32>, GraphAttention<32, 4, ReLU, Mean>,
+                         GraphAttention<32, 4, ReLU, Concat, WithBias, SparseAggregation>,
+                         GraphSage<32>, GraphSage<16, Sum, ReLU, NoBias, SparseAggregation, NoRootWeight, L2Normalize>,
+                         Dense<3, Identity>>;
+}  // namespace
+
+TEST_CASE("GraphAttention and GraphSage forward and backward allocate nothing after construction") {
+  constexpr int N = 40, F = 8, B = 32;
+  Rng rng(3);
+  GraphBatch<N, F, float> batch(B, AdjacencyForms::both);
+  std::vector<GraphObservation<N, F, float>> obs;
+  for (int b = 0; b < B; ++b) obs.push_back(test::random_observation<N, F, float>(rng, 0.3));
+  Network<F, Attention> net(B * N, 4);
+  InferenceNetwork<F, Attention> target(net);
+  std::vector<float> dy(static_cast<std::size_t>(B) * N * 3, 0.01f);
+
+  test::AllocationGuard guard;
+  for (int rep = 0; rep < 2; ++rep) {
+    batch.resize(B);
+    for (int b = 0; b < B; ++b) batch.set_graph(b, obs[b]);
+    net.forward(batch.features_data(), batch.rows(), batch.adjacency());
+    net.backward(dy.data());
+    target.forward(batch.features_data(), batch.rows(), batch.adjacency());
+    batch.resize(1);
+    net.forward(batch.features_data(), batch.rows(), batch.adjacency());
+    net.backward(dy.data());
+  }
+  CHECK(guard.stop() == 0);
+}
+
+TEST_CASE("the allocation counter sees allocations (the tests above can fail)") {
   test::AllocationGuard guard;
   // A direct call (not a new-expression, which the compiler may elide), kept alive by volatile.
   void* volatile p = ::operator new(16);

@@ -1,4 +1,5 @@
-grl_add_doctest(qnet SOURCES test_q_network.cpp test_q_network_gradients.cpp LABELS qnet)
+grl_add_doctest(qnet SOURCES test_q_network.cpp test_q_network_gradients.cpp
+                test_q_network_graph_layers.cpp LABELS qnet)
 grl_add_doctest(qnet_noalloc SOURCES test_qnet_noalloc.cpp LABELS qnet)
 target_compile_definitions(qnet_noalloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 grl_add_compile_fail(qnet_head_actions compile_fail_head_actions.cpp)

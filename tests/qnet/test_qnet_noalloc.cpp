@@ -4,6 +4,7 @@
 #include "../nn/alloc_counter.hpp"
 #include "../nn/graph_fixtures.hpp"
 
+#include <grl/nn/graph_attention.hpp>
 #include <grl/nn/optimizer.hpp>
 #include <grl/nn/parameters.hpp>
 #include <grl/rl/q_network.hpp>
@@ -14,8 +15,16 @@
 
 using namespace grl;
 
+namespace {
+// The graph block replaced by graph attention (dense), as in example 09.
+struct Gat : ReferenceArchitecture {
+  using graph_conv = GraphAttention<32, 4, ReLU, Mean>;
+};
+}  // namespace
+
 TEST_CASE_TEMPLATE("Q-network forward, backward, twin and Adam allocate nothing", Net,
-                   GraphQNetwork<40, 8, 3>, GraphQNetwork<40, 8, 3, float, DuelingHead<3>>) {
+                   GraphQNetwork<40, 8, 3>, GraphQNetwork<40, 8, 3, float, DuelingHead<3>>,
+                   GraphQNetwork<40, 8, 3, float, DuelingHead<3>, Gat>) {
   constexpr int B = 32;
   Rng rng(1);
   std::vector<GraphObservation<40, 8, float>> obs;
