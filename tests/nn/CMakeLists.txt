@@ -2,6 +2,10 @@ grl_add_doctest(nn_kernels SOURCES test_kernels.cpp LABELS nn)
 grl_add_doctest(nn_layers SOURCES test_dense.cpp test_graph_conv.cpp LABELS nn)
 grl_add_doctest(nn_graph_layers SOURCES test_graph_attention.cpp test_graph_attention_gradients.cpp
                 test_graph_sage.cpp LABELS nn)
+# PyTorch golden values (scripts/make_gnn_golden.py wrote the file; no Python at test time).
+grl_add_doctest(nn_gnn_golden SOURCES test_gnn_golden.cpp LABELS nn)
+target_compile_definitions(nn_gnn_golden PRIVATE
+  GRL_GNN_GOLDEN_FILE="${CMAKE_CURRENT_SOURCE_DIR}/data/gnn_golden.txt")
 grl_add_doctest(nn_chain SOURCES test_chain.cpp LABELS nn)
 grl_add_doctest(nn_optimizer SOURCES test_optimizer.cpp test_init.cpp LABELS nn)
 
