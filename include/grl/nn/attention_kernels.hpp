@@ -248,25 +248,36 @@ inline void csr_softmax(const CsrView<S>& a, int i0, int i1, const S* t, const S
                         S* buf, bool store_stats) {
   const int k0 = a.row_ptr[i0];
   const S slope = S(negative_slope);
+  // Branch-free: the signs of u are random, so a branch would mispredict half the time.
+  // Row values are held in locals (buf might alias t or the statistics for the compiler).
   for (int i = i0; i < i1; ++i) {
+    const int kb = a.row_ptr[i] - k0, ke = a.row_ptr[i + 1] - k0;
+    const int* col = a.col + k0;
+    const S ti = t[i];
     S m = -std::numeric_limits<S>::infinity();
-    for (int k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k) {
-      const S u = t[i] + s[a.col[k]];
-      const S e = u > S(0) ? u : slope * u;
-      buf[k - k0] = e;
+    for (int k = kb; k < ke; ++k) {
+      const S u = ti + s[col[k]];
+      const S e = std::max(u, slope * u);  // LeakyReLU for a slope below 1
+      buf[k] = e;
       m = std::max(m, e);
     }
-    if (store_stats) row_max[i] = a.row_ptr[i + 1] > a.row_ptr[i] ? m : S(0);
-    for (int k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k) buf[k - k0] -= row_max[i];
+    const S base = store_stats ? (ke > kb ? m : S(0)) : row_max[i];
+    if (store_stats) row_max[i] = base;
+    for (int k = kb; k < ke; ++k) buf[k] -= base;
   }
   exp_in_place(buf, a.row_ptr[i1] - k0);
   for (int i = i0; i < i1; ++i) {
+    const int kb = a.row_ptr[i] - k0, ke = a.row_ptr[i + 1] - k0;
+    S inv;
     if (store_stats) {
       S sum = S(0);
-      for (int k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k) sum += buf[k - k0];
-      row_inv[i] = sum > S(0) ? S(1) / sum : S(0);
+      for (int k = kb; k < ke; ++k) sum += buf[k];
+      inv = sum > S(0) ? S(1) / sum : S(0);
+      row_inv[i] = inv;
+    } else {
+      inv = row_inv[i];
     }
-    for (int k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k) buf[k - k0] *= row_inv[i];
+    for (int k = kb; k < ke; ++k) buf[k] *= inv;
   }
 }
 
@@ -319,7 +330,7 @@ void csr_backward(const CsrView<S>& a, const Graph<S>& g, const Gradients<S>& d,
           const int j = a.col[k];
           const S alpha = buf[k - k0];
           const S u = t[i] + s[j];
-          const S du = alpha * (dalpha[k - k0] - c) * (u > S(0) ? S(1) : slope);
+          const S du = alpha * (dalpha[k - k0] - c) * (S(u > S(0)) * (S(1) - slope) + slope);  // no branch
           dt += du;
           d.dsrc[hs + j] += du;
           kernels::axpy<C>(alpha, dout, d.dxp + static_cast<std::ptrdiff_t>(j) * HC + h * C);

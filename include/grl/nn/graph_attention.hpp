@@ -27,6 +27,7 @@
 #include <grl/nn/layer_ops.hpp>
 #include <grl/nn/neighbourhood.hpp>
 
+#include <algorithm>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
@@ -134,25 +135,27 @@ class GraphAttentionLayer {
       else
         attention::dense_forward<Heads, C>(adj.dense_block(b), g, out, dense_scratch());
     }
-    const Scalar* bias = has_bias ? p + offset_bias : nullptr;
+    if constexpr (!concat) {  // y = the mean of the heads
+      const Scalar inv_heads = Scalar(1) / Scalar(Heads);
+      for (int i = 0; i < rows; ++i) {
+        const Scalar* oi = heads_out_.data() + static_cast<std::ptrdiff_t>(i) * HC;
+        Scalar* yi = y_.data() + static_cast<std::ptrdiff_t>(i) * Out;
+        for (int c = 0; c < Out; ++c) yi[c] = oi[c];
+        for (int h = 1; h < Heads; ++h)
+          for (int c = 0; c < Out; ++c) yi[c] += oi[h * C + c];
+        for (int c = 0; c < Out; ++c) yi[c] *= inv_heads;
+      }
+    }
+    // Bias and activation over the whole block (vectorised), then the empty rows set to 0.
+    if constexpr (has_bias) {
+      const Scalar* bias = p + offset_bias;
+      for (int i = 0; i < rows; ++i)
+        for (int c = 0; c < Out; ++c) y_[static_cast<std::ptrdiff_t>(i) * Out + c] += bias[c];
+    }
+    layer_ops::activate<Act>(y_.data(), static_cast<std::ptrdiff_t>(rows) * Out);
     for (int i = 0; i < rows; ++i) {
       present_[i] = row_inv_[i] > Scalar(0);  // head 0's 1/Σ is 0 exactly when N(i) is empty
-      Scalar* yi = y_.data() + static_cast<std::ptrdiff_t>(i) * Out;
-      if (!present_[i]) {
-        std::fill_n(yi, Out, Scalar(0));
-        continue;
-      }
-      if constexpr (!concat) {
-        const Scalar* oi = out_buffer() + static_cast<std::ptrdiff_t>(i) * HC;
-        for (int c = 0; c < Out; ++c) {
-          Scalar sum = oi[c];
-          for (int h = 1; h < Heads; ++h) sum += oi[h * C + c];
-          yi[c] = sum * (Scalar(1) / Scalar(Heads));
-        }
-      }
-      if (bias)
-        for (int c = 0; c < Out; ++c) yi[c] += bias[c];
-      layer_ops::activate<Act>(yi, Out);
+      if (!present_[i]) std::fill_n(y_.data() + static_cast<std::ptrdiff_t>(i) * Out, Out, Scalar(0));
     }
     return y_.data();
   }
@@ -162,11 +165,12 @@ class GraphAttentionLayer {
     requires Cap::trainable
   {
     const int rows = adj_.rows();
-    for (int i = 0; i < rows; ++i) {
-      const std::ptrdiff_t o = static_cast<std::ptrdiff_t>(i) * Out;
-      for (int c = 0; c < Out; ++c)
-        dz_[o + c] = present_[i] ? dy[o + c] * Act::derivative_from_output(y_[o + c]) : Scalar(0);
-    }
+    // dz over the whole block (vectorised, as in GraphConv), then 0 on the empty rows.
+    const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(rows) * Out;
+    const Scalar* dz = layer_ops::activation_backward<Act>(y_.data(), dy, dz_.data(), count);
+    if (dz != dz_.data()) std::copy_n(dz, count, dz_.data());
+    for (int i = 0; i < rows; ++i)
+      if (!present_[i]) std::fill_n(dz_.data() + static_cast<std::ptrdiff_t>(i) * Out, Out, Scalar(0));
     if constexpr (has_bias) layer_ops::bias_gradient<Out>(dz_.data(), rows, g + offset_bias);
     attention::Gradients<Scalar> d;
     if constexpr (concat) {

@@ -107,22 +107,19 @@ class GraphSageLayer {
     Scalar* z = normalize ? z_.data() : y_.data();
     kernels::gemm<Out>(rows, In, h_.data(), In, 1, p, Out, z, Out, false, has_bias ? p + offset_bias : nullptr);
     if constexpr (has_root) kernels::gemm<Out>(rows, In, x, In, 1, p + offset_root, Out, z, Out, true);
-    for (int i = 0; i < rows; ++i) {
-      Scalar* zi = z + static_cast<std::ptrdiff_t>(i) * Out;
-      Scalar* yi = y_.data() + static_cast<std::ptrdiff_t>(i) * Out;
-      if (!present_[i]) {
-        std::fill_n(zi, Out, Scalar(0));
-        std::fill_n(yi, Out, Scalar(0));
-        continue;
-      }
-      if constexpr (normalize) {
+    if constexpr (normalize)
+      for (int i = 0; i < rows; ++i) {
+        Scalar* zi = z + static_cast<std::ptrdiff_t>(i) * Out;
+        Scalar* yi = y_.data() + static_cast<std::ptrdiff_t>(i) * Out;
         const Scalar norm = std::sqrt(kernels::dot<Out>(zi, zi));
         norm_[i] = norm;
         const Scalar inv = Scalar(1) / std::max(norm, Scalar(normalize_eps));
         for (int c = 0; c < Out; ++c) yi[c] = zi[c] *= inv;
       }
-      layer_ops::activate<Act>(yi, Out);
-    }
+    // The activation over the whole block (vectorised), then the empty rows set to 0.
+    layer_ops::activate<Act>(y_.data(), static_cast<std::ptrdiff_t>(rows) * Out);
+    for (int i = 0; i < rows; ++i)
+      if (!present_[i]) std::fill_n(y_.data() + static_cast<std::ptrdiff_t>(i) * Out, Out, Scalar(0));
     return y_.data();
   }
 
@@ -131,13 +128,18 @@ class GraphSageLayer {
     requires Cap::trainable
   {
     const int rows = adj_.rows();
+    // dz over the whole block (vectorised, as in GraphConv), then 0 on the empty rows.
+    const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(rows) * Out;
+    const Scalar* dza = layer_ops::activation_backward<Act>(y_.data(), dy, dz_.data(), count);
+    if (dza != dz_.data()) std::copy_n(dza, count, dz_.data());
     for (int i = 0; i < rows; ++i) {
       const std::ptrdiff_t o = static_cast<std::ptrdiff_t>(i) * Out;
       Scalar* dzi = dz_.data() + o;
-      for (int c = 0; c < Out; ++c)
-        dzi[c] = present_[i] ? dy[o + c] * Act::derivative_from_output(y_[o + c]) : Scalar(0);
+      if (!present_[i]) {
+        std::fill_n(dzi, Out, Scalar(0));
+        continue;
+      }
       if constexpr (normalize) {
-        if (!present_[i]) continue;
         // ẑ = z / ||z||: dz = (dẑ - ẑ (ẑ·dẑ)) / ||z||; below eps the map is z / eps.
         if (norm_[i] > Scalar(normalize_eps)) {
           const Scalar* zi = z_.data() + o;

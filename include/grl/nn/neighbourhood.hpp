@@ -19,6 +19,15 @@
 
 #include <cstddef>
 
+// As in nn/kernels.hpp: packet types as template arguments lose their alignment attributes
+// (harmless, loads and stores are unaligned); GCC 12's false "may be used uninitialized" in
+// AVX-512 intrinsics (see nn/attention_kernels.hpp).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wignored-attributes"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
 namespace grl::neighbourhood {
 
 /// Rows of a dense tile: the size of the widest packet of S (16 floats with AVX-512).
@@ -30,11 +39,15 @@ inline constexpr int tile_rows = Eigen::internal::packet_traits<S>::size;
 /// exclude_self, r0 + r != j); rows r >= valid are 0, so a partial tile needs no special case.
 template <int R, class S>
 inline void pattern_tile(int n, const S* adj, int r0, int valid, bool exclude_self, S* tile) {
+  using namespace Eigen::internal;
+  using P = typename packet_traits<S>::type;
+  static_assert(unpacket_traits<P>::size == R, "pattern_tile: R must be the packet size");
+  const P zero = pset1<P>(S(0)), one = pset1<P>(S(1));
   for (int j = 0; j < n; ++j) {
     const S* a = adj + static_cast<std::ptrdiff_t>(j) * n + r0;
     S* t = tile + static_cast<std::ptrdiff_t>(j) * R;
-    if (valid == R) {
-      for (int r = 0; r < R; ++r) t[r] = a[r] != S(0) ? S(1) : S(0);  // fixed trip count: vectorised
+    if (valid == R) {  // one packet: 1 where the entry is not 0
+      pstoreu(t, pandnot(one, pcmp_eq(ploadu<P>(a), zero)));
     } else {
       for (int r = 0; r < valid; ++r) t[r] = a[r] != S(0) ? S(1) : S(0);
       for (int r = valid; r < R; ++r) t[r] = S(0);
@@ -94,3 +107,7 @@ inline void csr_pattern_scatter(const CsrView<S>& a, bool exclude_self, const S*
 }
 
 }  // namespace grl::neighbourhood
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
