@@ -70,6 +70,23 @@ struct Gradients {
   S* ddst = nullptr;  ///< dL/dt, written
 };
 
+/// Where forward puts head h's Σ_j α_ij X'_j of node i: out + i*ld + h*head_stride, times
+/// `scale`. Heads with their own columns (Concat: stride C) start from their slice of `bias`
+/// (or 0); heads sharing columns (stride 0, Mean with scale 1/H) are summed, head 0 starting
+/// from `bias`. So the layer gets concat/mean + bias without another pass.
+template <class S>
+struct Output {
+  S* out = nullptr;
+  std::ptrdiff_t ld = 0;
+  std::ptrdiff_t head_stride = 0;
+  S scale = S(1);
+  const S* bias = nullptr;
+
+  bool accumulates(int h) const { return head_stride == 0 && h > 0; }
+  const S* initial(int h) const { return accumulates(h) || !bias ? nullptr : bias + h * head_stride; }
+  S* head(int h, std::ptrdiff_t row) const { return out + row * ld + h * head_stride; }
+};
+
 // ---- dense tiles --------------------------------------------------------------------
 
 /// Scratch of the dense kernels (R = tile_rows<S>): R x n tiles (forward uses mask and p) and
@@ -89,7 +106,7 @@ namespace detail {
 // rows' m and 1/Σ when `store_stats`, else reads them. Keeps u = t_i + s_j in u_out if given.
 template <int R, class S, class P>
 inline void tile_softmax(int n, const S* mask, const S* t, const S* s, S* p, S* u_out,
-                         S* row_max, S* row_inv, int valid, bool store_stats) {
+                         S* row_max, S* row_inv, int valid, bool store_stats, S scale = S(1)) {
   using namespace Eigen::internal;
   const P zero = pset1<P>(S(0)), ninf = pset1<P>(-std::numeric_limits<S>::infinity());
   const P slope = pset1<P>(S(negative_slope));
@@ -134,15 +151,16 @@ inline void tile_softmax(int n, const S* mask, const S* t, const S* s, S* p, S* 
     for (int r = 0; r < valid; ++r) ib[r] = row_inv[r];
     inv = ploadu<P>(ib);
   }
+  inv = pmul(inv, pset1<P>(scale));
   for (int j = 0; j < n; ++j) pstoreu(p + j * R, pmul(ploadu<P>(p + j * R), inv));
 }
 
 }  // namespace detail
 
-/// out (n x H*C, row-major, rows of this graph) = Σ_j α_ij X'_j per head, from the dense
-/// column-major n x n block adj; writes m and 1/Σ.
+/// Σ_j α_ij X'_j per head into `o` (rows of this graph), from the dense column-major n x n
+/// block adj; writes m and 1/Σ.
 template <int H, int C, class S>
-void dense_forward(const S* adj, const Graph<S>& g, S* out, const DenseScratch<S>& w) {
+void dense_forward(const S* adj, const Graph<S>& g, const Output<S>& o, const DenseScratch<S>& w) {
   using P = typename Eigen::internal::packet_traits<S>::type;
   constexpr int R = neighbourhood::tile_rows<S>;
   constexpr int HC = H * C;
@@ -152,10 +170,10 @@ void dense_forward(const S* adj, const Graph<S>& g, S* out, const DenseScratch<S
     for (int h = 0; h < H; ++h) {
       const std::ptrdiff_t hs = h * g.ld;
       detail::tile_softmax<R, S, P>(g.n, w.mask, g.dst + hs + r0, g.src + hs, w.p, nullptr,
-                                    g.row_max + hs + r0, g.row_inv + hs + r0, valid, true);
-      // out rows r0.. of head h = P (valid x n) · X'_h (n x C); P column-major: a_m 1, a_t R.
-      kernels::gemm<C>(valid, g.n, w.p, 1, R, g.xp + h * C, HC, out + static_cast<std::ptrdiff_t>(r0) * HC + h * C,
-                       HC, false);
+                                    g.row_max + hs + r0, g.row_inv + hs + r0, valid, true, o.scale);
+      // Rows r0.. of head h = P (valid x n) · X'_h (n x C); P column-major: a_m 1, a_t R.
+      kernels::gemm<C>(valid, g.n, w.p, 1, R, g.xp + h * C, HC, o.head(h, r0), o.ld, o.accumulates(h),
+                       o.initial(h));
     }
   }
 }
@@ -245,7 +263,7 @@ inline int csr_chunk_end(const CsrView<S>& a, int i0, int cap) {
 // writing or reading m and 1/Σ; exp runs vectorised over the whole chunk.
 template <class S>
 inline void csr_softmax(const CsrView<S>& a, int i0, int i1, const S* t, const S* s, S* row_max, S* row_inv,
-                        S* buf, bool store_stats) {
+                        S* buf, bool store_stats, S scale = S(1)) {
   const int k0 = a.row_ptr[i0];
   const S slope = S(negative_slope);
   // Branch-free: the signs of u are random, so a branch would mispredict half the time.
@@ -277,27 +295,45 @@ inline void csr_softmax(const CsrView<S>& a, int i0, int i1, const S* t, const S
     } else {
       inv = row_inv[i];
     }
+    inv *= scale;
     for (int k = kb; k < ke; ++k) buf[k] *= inv;
   }
+}
+
+// out[0:C] = init + Σ_k w[k] B[col[k], 0:C], init = out itself (accumulate), bias or 0.
+template <int C, class S>
+inline void gather_row(int deg, const int* col, const S* w, const S* B, std::ptrdiff_t ldb, S* out, bool accumulate,
+                       const S* bias) {
+  using namespace Eigen::internal;
+  using P = kernels::detail::packet_for<S, C>;
+  constexpr int ps = kernels::detail::packet_size<P>;
+  constexpr int V = C / ps;
+  P acc[V];
+  for (int v = 0; v < V; ++v)
+    acc[v] = accumulate ? ploadu<P>(out + v * ps) : bias ? ploadu<P>(bias + v * ps) : pset1<P>(S(0));
+  for (int k = 0; k < deg; ++k) {
+    const P a = pset1<P>(w[k]);
+    const S* b = B + static_cast<std::ptrdiff_t>(col[k]) * ldb;
+    for (int v = 0; v < V; ++v) acc[v] = pmadd(a, ploadu<P>(b + v * ps), acc[v]);
+  }
+  for (int v = 0; v < V; ++v) pstoreu(out + v * ps, acc[v]);
 }
 
 }  // namespace detail
 
 /// CSR form of dense_forward; `buf` holds `cap` values (cap >= the longest row).
 template <int H, int C, class S>
-void csr_forward(const CsrView<S>& a, const Graph<S>& g, S* out, S* buf, int cap) {
+void csr_forward(const CsrView<S>& a, const Graph<S>& g, const Output<S>& o, S* buf, int cap) {
   constexpr int HC = H * C;
   for (int h = 0; h < H; ++h) {
     const std::ptrdiff_t hs = h * g.ld;
     for (int i0 = 0; i0 < a.rows;) {
       const int i1 = detail::csr_chunk_end(a, i0, cap);
-      detail::csr_softmax(a, i0, i1, g.dst + hs, g.src + hs, g.row_max + hs, g.row_inv + hs, buf, true);
+      detail::csr_softmax(a, i0, i1, g.dst + hs, g.src + hs, g.row_max + hs, g.row_inv + hs, buf, true, o.scale);
       const int k0 = a.row_ptr[i0];
-      for (int i = i0; i < i1; ++i) {
-        const int rp[2] = {0, a.row_ptr[i + 1] - a.row_ptr[i]};
-        kernels::csr_gather<C>(1, rp, a.col + a.row_ptr[i], buf + (a.row_ptr[i] - k0), g.xp + h * C, HC,
-                               out + static_cast<std::ptrdiff_t>(i) * HC + h * C, HC);
-      }
+      for (int i = i0; i < i1; ++i)
+        detail::gather_row<C>(a.row_ptr[i + 1] - a.row_ptr[i], a.col + a.row_ptr[i], buf + (a.row_ptr[i] - k0),
+                              g.xp + h * C, HC, o.head(h, i), o.accumulates(h), o.initial(h));
       i0 = i1;
     }
   }

@@ -87,7 +87,6 @@ class GraphAttentionLayer {
     dst_.assign(rows * Heads, Scalar(0));
     row_max_.assign(rows * Heads, Scalar(0));
     row_inv_.assign(rows * Heads, Scalar(0));
-    if constexpr (!concat) heads_out_.assign(rows * HC, Scalar(0));
     present_.assign(rows, 0);
     // Dense: R x (nodes of a graph <= max_rows) tiles; CSR: one head's entries of a chunk of rows.
     const std::size_t tile = static_cast<std::size_t>(R) * rows;
@@ -126,31 +125,20 @@ class GraphAttentionLayer {
         dst_[h * ld() + i] = kernels::dot<C>(xi + h * C, p + offset_dst + h * C);
       }
     }
+    // The heads write y directly: Concat side by side, Mean summed with α scaled by 1/H; the
+    // bias is the products' initial value.
+    attention::Output<Scalar> o;
+    o.ld = Out;
+    o.head_stride = concat ? C : 0;
+    o.scale = concat ? Scalar(1) : Scalar(1) / Scalar(Heads);
+    o.bias = has_bias ? p + offset_bias : nullptr;
     const int n = adj.nodes;
     for (int b = 0; b < adj.graphs; ++b) {
-      const attention::Graph<Scalar> g = graph(b, n);
-      Scalar* out = out_buffer() + static_cast<std::ptrdiff_t>(b) * n * HC;
+      o.out = y_.data() + static_cast<std::ptrdiff_t>(b) * n * Out;
       if constexpr (sparse)
-        attention::csr_forward<Heads, C>(adj.csr_block(b), g, out, scratch_.data(), max_rows_);
+        attention::csr_forward<Heads, C>(adj.csr_block(b), graph(b, n), o, scratch_.data(), max_rows_);
       else
-        attention::dense_forward<Heads, C>(adj.dense_block(b), g, out, dense_scratch());
-    }
-    if constexpr (!concat) {  // y = the mean of the heads
-      const Scalar inv_heads = Scalar(1) / Scalar(Heads);
-      for (int i = 0; i < rows; ++i) {
-        const Scalar* oi = heads_out_.data() + static_cast<std::ptrdiff_t>(i) * HC;
-        Scalar* yi = y_.data() + static_cast<std::ptrdiff_t>(i) * Out;
-        for (int c = 0; c < Out; ++c) yi[c] = oi[c];
-        for (int h = 1; h < Heads; ++h)
-          for (int c = 0; c < Out; ++c) yi[c] += oi[h * C + c];
-        for (int c = 0; c < Out; ++c) yi[c] *= inv_heads;
-      }
-    }
-    // Bias and activation over the whole block (vectorised), then the empty rows set to 0.
-    if constexpr (has_bias) {
-      const Scalar* bias = p + offset_bias;
-      for (int i = 0; i < rows; ++i)
-        for (int c = 0; c < Out; ++c) y_[static_cast<std::ptrdiff_t>(i) * Out + c] += bias[c];
+        attention::dense_forward<Heads, C>(adj.dense_block(b), graph(b, n), o, dense_scratch());
     }
     layer_ops::activate<Act>(y_.data(), static_cast<std::ptrdiff_t>(rows) * Out);
     for (int i = 0; i < rows; ++i) {
@@ -236,9 +224,6 @@ class GraphAttentionLayer {
   static constexpr int R = neighbourhood::tile_rows<Scalar>;
 
   std::ptrdiff_t ld() const { return max_rows_; }
-  // Where the heads' outputs go: under Concat straight into their columns of y (HC == Out);
-  // under Mean into a rows x HC buffer that forward then averages into y.
-  Scalar* out_buffer() { return concat ? y_.data() : heads_out_.data(); }
 
   attention::Graph<Scalar> graph(int b, int n) {
     const std::ptrdiff_t r0 = static_cast<std::ptrdiff_t>(b) * n;
@@ -281,7 +266,7 @@ class GraphAttentionLayer {
   int max_rows_;
   AdjacencyView<Scalar> adj_{};
   const Scalar* x_ = nullptr;
-  std::vector<Scalar> xp_, y_, heads_out_, src_, dst_, row_max_, row_inv_, scratch_;
+  std::vector<Scalar> xp_, y_, src_, dst_, row_max_, row_inv_, scratch_;
   std::vector<unsigned char> present_;
   std::vector<Scalar> dz_, dmean_, dxp_, dsrc_, ddst_, dx_, wt_;
 };
