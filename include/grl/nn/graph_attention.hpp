@@ -1,16 +1,21 @@
 #pragma once
 // Graph attention (Veličković et al., "Graph Attention Networks", ICLR 2018) with the
 // semantics of PyG 2.x's GATConv(in, out, heads, concat, negative_slope=0.2,
-// add_self_loops=True, bias=True), followed by grl's activation:
+// add_self_loops=True, bias=True; dropout=0 and no edge features, PyG's defaults), followed
+// by grl's activation:
 //
 //   X' = X·W (H heads of C columns);  s_j = a_src^h·X'_j^h,  t_i = a_dst^h·X'_i^h
 //   α_ij = softmax_{j in N(i)} LeakyReLU_0.2(t_i + s_j);   out_i^h = Σ_j α_ij X'_j^h
 //   y_i = act(concat_h out_i^h + b)  or  act(mean_h out_i^h + b)
 //
 // N(i) is the adjacency's pattern (nn/neighbourhood.hpp): the raw 0/1 adjacency with the
-// self-loops grl's observations carry on present nodes, so N(i) ∪ {i} of PyG is N(i) here
-// (the layer adds no self-loops; an adjacency without them attends to neighbours only). The
+// self-loops grl's observations carry on present nodes. For a present node that is exactly
+// PyG's neighbourhood with add_self_loops (its neighbours and itself); the layer adds no
+// self-loops of its own, so an adjacency without them attends to the neighbours only. The
 // normalised values of Â are not used.
+//
+// Backward is exact through the softmax; α is recomputed from per-row statistics instead of
+// being stored (nn/attention_kernels.hpp).
 //
 // Empty rows. A node whose adjacency row is empty (an empty slot: no edges, no self-loop)
 // outputs an exact zero row: no bias and no activation are applied to it, and it gets no
@@ -42,8 +47,11 @@ namespace grl {
 /// lin.weight); a_src, H x C (PyG att_src); a_dst, H x C (att_dst); b, Out values if
 /// WithBias. C = Out / Heads under Concat, C = Out under Mean.
 ///
+/// @tparam In, Out  input and output widths, > 0
 /// @tparam Heads    number of attention heads, >= 1
-/// @tparam Combine  Concat (Out = Heads * C) or Mean (Out = C)
+/// @tparam Combine  Concat (Out = Heads * C, so Out % Heads == 0) or Mean (Out = C)
+/// @tparam Agg      DenseAggregation (per-graph N x N blocks) or SparseAggregation (CSR)
+/// @tparam Cap      Trainable (backward, gradient workspaces) or ForwardOnly
 template <int In, int Out, int Heads, Activation Act, HeadCombination Combine, BiasPolicy BiasP,
           AggregationPolicy Agg, class Scalar, Capability Cap>
 class GraphAttentionLayer {

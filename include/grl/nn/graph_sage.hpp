@@ -40,6 +40,11 @@ namespace grl {
 /// A bound GraphSAGE layer. Parameters (in this order in its block): W_neigh, In x Out
 /// row-major (the transpose of PyG's lin_l.weight); W_root, In x Out (lin_r.weight, with
 /// RootWeight); b, Out values (lin_l.bias, with WithBias).
+///
+/// @tparam In, Out  input and output widths, > 0
+/// @tparam Reduce   Mean or Sum over N(i)
+/// @tparam Agg      DenseAggregation (per-graph N x N blocks) or SparseAggregation (CSR)
+/// @tparam Cap      Trainable (backward, gradient workspaces) or ForwardOnly
 template <int In, int Out, NeighbourReduction Reduce, Activation Act, BiasPolicy BiasP,
           AggregationPolicy Agg, RootPolicy RootP, NormalizePolicy NormP, class Scalar, Capability Cap>
 class GraphSageLayer {
