@@ -89,14 +89,15 @@ struct Output {
 
 // ---- dense tiles --------------------------------------------------------------------
 
-/// Scratch of the dense kernels (R = tile_rows<S>): R x n tiles (forward uses mask and p) and
-/// one C x R block.
+/// Scratch of the dense kernels (R = tile_rows<S>): R x n tiles (forward uses mask and p,
+/// backward all five) and one C x R block.
 template <class S>
 struct DenseScratch {
   S* mask = nullptr;    ///< the pattern tile
   S* p = nullptr;       ///< α
-  S* slope = nullptr;   ///< backward: u, then LeakyReLU's slope at u
+  S* u = nullptr;       ///< backward: u = t_i + s_j
   S* dalpha = nullptr;  ///< backward: dα
+  S* ds = nullptr;      ///< backward: column sums of du, one packet per column
   S* dout_t = nullptr;  ///< backward: the tile's dout transposed (C x R)
 };
 
@@ -179,6 +180,8 @@ void dense_forward(const S* adj, const Graph<S>& g, const Output<S>& o, const De
 }
 
 /// Backward of dense_forward: dxp += the aggregation and logit terms' X' part, dsrc and ddst set.
+/// Heads outer, tiles inner, so that ds_j = Σ_i du_ij sums whole columns in packets across the
+/// tiles and is reduced across lanes once per column and head.
 template <int H, int C, class S>
 void dense_backward(const S* adj, const Graph<S>& g, const Gradients<S>& d, const DenseScratch<S>& w) {
   using namespace Eigen::internal;
@@ -186,25 +189,20 @@ void dense_backward(const S* adj, const Graph<S>& g, const Gradients<S>& d, cons
   constexpr int R = neighbourhood::tile_rows<S>;
   constexpr int HC = H * C;
   const int n = g.n;
-  for (int h = 0; h < H; ++h) std::fill_n(d.dsrc + h * g.ld, n, S(0));
   const P zero = pset1<P>(S(0)), one = pset1<P>(S(1)), slope = pset1<P>(S(negative_slope));
-  for (int r0 = 0; r0 < n; r0 += R) {
-    const int valid = std::min(R, n - r0);
-    neighbourhood::pattern_tile<R>(n, adj, r0, valid, false, w.mask);
-    for (int h = 0; h < H; ++h) {
-      const std::ptrdiff_t hs = h * g.ld;
-      S* u = w.slope;
+  for (int h = 0; h < H; ++h) {
+    const std::ptrdiff_t hs = h * g.ld;
+    for (int j = 0; j < n; ++j) pstoreu(w.ds + j * R, zero);
+    for (int r0 = 0; r0 < n; r0 += R) {
+      const int valid = std::min(R, n - r0);
+      neighbourhood::pattern_tile<R>(n, adj, r0, valid, false, w.mask);
+      S* u = w.u;
       detail::tile_softmax<R, S, P>(n, w.mask, g.dst + hs + r0, g.src + hs, w.p, u, g.row_max + hs + r0,
                                     g.row_inv + hs + r0, valid, false);
       const S* dout = d.dout + static_cast<std::ptrdiff_t>(r0) * d.ld_dout + h * d.head_stride;
       // dout rows transposed (C x R, zero past `valid`), so that dα for the tile is one product.
       for (int c = 0; c < C; ++c)
         for (int r = 0; r < R; ++r) w.dout_t[c * R + r] = r < valid ? dout[r * d.ld_dout + c] : S(0);
-      // The slope of LeakyReLU at u, before u's storage is overwritten with dα.
-      for (int j = 0; j < n; ++j) {
-        const P uj = ploadu<P>(u + j * R);
-        pstoreu(u + j * R, pselect(pcmp_lt(zero, uj), one, slope));
-      }
       S* da = w.dalpha;  // dα_rj = dout_r · X'_j: X'_h (n x C) · dout_t (C x R), n x R row-major
       kernels::gemm<R>(n, C, g.xp + h * C, HC, 1, w.dout_t, R, da, R, false);
       P c = zero;  // Σ_k α_ik dα_ik per row
@@ -212,9 +210,10 @@ void dense_backward(const S* adj, const Graph<S>& g, const Gradients<S>& d, cons
       P dt = zero;
       for (int j = 0; j < n; ++j) {
         const P de = pmul(ploadu<P>(w.p + j * R), psub(ploadu<P>(da + j * R), c));
-        const P du = pmul(de, ploadu<P>(u + j * R));
+        const P uj = ploadu<P>(u + j * R);
+        const P du = pmul(de, pselect(pcmp_lt(zero, uj), one, slope));  // LeakyReLU's slope at u
         dt = padd(dt, du);
-        d.dsrc[hs + j] += predux(du);
+        pstoreu(w.ds + j * R, padd(ploadu<P>(w.ds + j * R), du));
       }
       S tb[R];
       pstoreu(tb, dt);
@@ -222,6 +221,7 @@ void dense_backward(const S* adj, const Graph<S>& g, const Gradients<S>& d, cons
       // dX'_j += Σ_r α_rj dout_r: Pᵀ (n x valid, a_m R, a_t 1) · dout (valid x C).
       kernels::gemm<C>(n, valid, w.p, R, 1, dout, d.ld_dout, d.dxp + h * C, HC, true);
     }
+    for (int j = 0; j < n; ++j) d.dsrc[hs + j] = predux(ploadu<P>(w.ds + j * R));
   }
 }
 

@@ -100,7 +100,7 @@ class GraphAttentionLayer {
     const std::size_t tile = static_cast<std::size_t>(R) * rows;
     scratch_.assign(sparse ? rows : tile * 2, Scalar(0));
     if constexpr (Cap::trainable) {
-      scratch_.resize(sparse ? 2 * rows : tile * 4 + static_cast<std::size_t>(R) * head_width, Scalar(0));
+      scratch_.resize(sparse ? 2 * rows : tile * 5 + static_cast<std::size_t>(R) * head_width, Scalar(0));
       dz_.assign(y_.size(), Scalar(0));
       if constexpr (!concat) dmean_.assign(y_.size(), Scalar(0));
       dxp_.assign(xp_.size(), Scalar(0));
@@ -252,9 +252,10 @@ class GraphAttentionLayer {
     w.mask = scratch_.data();
     w.p = scratch_.data() + tile;
     if constexpr (Cap::trainable) {
-      w.slope = scratch_.data() + 2 * tile;
+      w.u = scratch_.data() + 2 * tile;
       w.dalpha = scratch_.data() + 3 * tile;
-      w.dout_t = scratch_.data() + 4 * tile;
+      w.ds = scratch_.data() + 4 * tile;
+      w.dout_t = scratch_.data() + 5 * tile;
     }
     return w;
   }
