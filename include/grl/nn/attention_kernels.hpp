@@ -8,9 +8,10 @@
 //
 // with s_j = a_src·X'_j and t_i = a_dst·X'_i computed by the layer. α is never stored: forward
 // keeps m_i and 1/Σ per row and head, and backward recomputes α from them with the same
-// operations in the same order (so it is the same α bit for bit). The workspaces thus grow
-// with the rows, not with the edges or N². A row without neighbours (an empty slot) gets
-// m = 0, 1/Σ = 0, so α = 0 and out = 0: no 0/0.
+// operations in the same order (the α forward used, bit for bit, before Mean's 1/H scale
+// that forward folds in): FlashAttention's trade of a second softmax for memory. The
+// workspaces thus grow with the rows, not with the edges or N². A row without neighbours (an
+// empty slot) gets m = 0, 1/Σ = 0, so α = 0 and out = 0: no 0/0.
 //
 // Backward, for dout_i = dL/dout_i:
 //   dα_ij = dout_i·X'_j;  de_ij = α_ij (dα_ij - Σ_k α_ik dα_ik);  du_ij = de_ij·(u_ij > 0 ? 1 : 0.2)
