@@ -157,19 +157,6 @@ class Agent {
     after_push(reward);
   }
 
- private:
-  void after_push(double reward) {
-    ++steps_;
-    ++episode_steps_;
-    episode_reward_ += reward;
-    if (replay_.size() >= params_.replay_start_size && steps_ % params_.update_interval == 0) {
-      update();
-    }
-    if (steps_ % params_.target_update_interval == 0) sync_target();
-  }
-
- public:
-
   /// One gradient step on a batch sampled from the replay; returns its loss.
   double update() {
     const int b = static_cast<int>(params_.batch_size);
@@ -357,6 +344,17 @@ class Agent {
  private:
   static_assert(std::is_trivially_copyable_v<Rng>,
                 "Agent: the random stream is checkpointed as its bytes");
+
+  /// The bookkeeping of observe(): counters, then an update and a target sync when due.
+  void after_push(double reward) {
+    ++steps_;
+    ++episode_steps_;
+    episode_reward_ += reward;
+    if (replay_.size() >= params_.replay_start_size && steps_ % params_.update_interval == 0) {
+      update();
+    }
+    if (steps_ % params_.target_update_interval == 0) sync_target();
+  }
 
   static const AgentParameters& validated(const AgentParameters& p) {
     auto fail = [](const std::string& what) {
