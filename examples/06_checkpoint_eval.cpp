@@ -1,10 +1,11 @@
 // Example 06: save a checkpoint, load it into a fresh agent and evaluate greedily.
 //
-// Teaches: Agent::save(path) writes one file (atomically: temp file + rename) holding the
-// online and target weights, Adam's state, the random stream and the counters, under a
-// shape signature of the network; Agent::load(path) restores it into an agent of the same
-// type and checks the signature first, so loading into another network or target rule fails
-// with a message saying what differs. Greedy evaluation is act(s, /*explore=*/false): it
+// Teaches: grl::save_checkpoint(agent, path) (rl/agent_checkpoint.hpp) writes one file
+// (atomically: temp file + rename) holding the online and target weights, Adam's state, the
+// random stream and the counters, under a shape signature of the network;
+// grl::load_checkpoint(agent, path) restores it into an agent of the same type and checks the
+// signature first, so loading into another network or target rule fails with a message
+// saying what differs. Greedy evaluation is act(s, /*explore=*/false): it
 // touches neither the random stream nor the counters.
 //
 // The program trains a Double DQN on the SUMO-free LeaderLaneEnv (see example 03), saves it
@@ -60,13 +61,13 @@ int main() {
   Env env;
   for (std::uint64_t episode = 1; trained.steps() < 1500; ++episode)
     example::run_episode(trained, env, episode, /*learn=*/true);
-  trained.save(file);  // with_replay = false: weights, optimiser and counters only
+  grl::save_checkpoint(trained, file);  // with_replay = false: weights, optimiser and counters only
   std::printf("saved %s (%ju bytes) after %lld steps\n  signature: %s\n", file.c_str(),
               static_cast<std::uintmax_t>(std::filesystem::file_size(file)),
               static_cast<long long>(trained.steps()), trained.shape_signature().c_str());
 
   Agent loaded{example::FastParameters{}};  // fresh weights from the same seed...
-  loaded.load(file);           // ...replaced by the checkpoint's
+  grl::load_checkpoint(loaded, file);         // ...replaced by the checkpoint's
   std::uint64_t fp_trained = 0, fp_loaded = 0;
   const double ratio_trained = evaluate(trained, 100, fp_trained);
   const double ratio_loaded = evaluate(loaded, 100, fp_loaded);
@@ -78,7 +79,7 @@ int main() {
   // A checkpoint only loads into the agent type that wrote it.
   try {
     grl::D3QNAgent<N, F, A> other{example::FastParameters{}};
-    other.load(file);
+    grl::load_checkpoint(other, file);
     std::printf("FAILED: a Double DQN checkpoint loaded into a D3QN\n");
     return 1;
   } catch (const std::exception& e) {

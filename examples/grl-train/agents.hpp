@@ -7,6 +7,7 @@
 
 #include <grl/io/checkpoint.hpp>
 #include <grl/rl/agent.hpp>
+#include <grl/rl/agent_checkpoint.hpp>
 #include <grl/rl/agents.hpp>
 #include <grl/nn/random.hpp>
 
@@ -54,8 +55,8 @@ class RulePolicy : public BaselinePolicy<N, F> {
   explicit RulePolicy(const AgentParameters& /*unused: nothing to learn*/) {}
   actions_type act(const observation_type& /*s*/, bool /*explore*/ = true) { return actions_type::Ones(); }
   std::string shape_signature() const { return "rule_based"; }
-  void write_checkpoint(io::CheckpointWriter&, bool /*with_replay*/) const {}
-  void read_checkpoint(const io::CheckpointReader& r) { r.require_shape(shape_signature()); }
+  friend void write_checkpoint(io::CheckpointWriter&, const RulePolicy&, bool /*with_replay*/) {}
+  friend void read_checkpoint(const io::CheckpointReader& r, RulePolicy& p) { r.require_shape(p.shape_signature()); }
 };
 
 /// Every present AV requests "right" (action 2) every step: the fixed policy the reference
@@ -74,8 +75,10 @@ class AlwaysRightPolicy : public BaselinePolicy<N, F> {
     return a;
   }
   std::string shape_signature() const { return "always_right"; }
-  void write_checkpoint(io::CheckpointWriter&, bool /*with_replay*/) const {}
-  void read_checkpoint(const io::CheckpointReader& r) { r.require_shape(shape_signature()); }
+  friend void write_checkpoint(io::CheckpointWriter&, const AlwaysRightPolicy&, bool /*with_replay*/) {}
+  friend void read_checkpoint(const io::CheckpointReader& r, AlwaysRightPolicy& p) {
+    r.require_shape(p.shape_signature());
+  }
 };
 
 /// Uniform random actions for every present AV every step (the agents' random phase, for
@@ -94,12 +97,14 @@ class RandomPolicy : public BaselinePolicy<N, F> {
     return a;
   }
   std::string shape_signature() const { return "random"; }
-  void write_checkpoint(io::CheckpointWriter& w, bool /*with_replay*/) const { w.section("rng").put(rng_); }
-  void read_checkpoint(const io::CheckpointReader& r) {
-    r.require_shape(shape_signature());
+  friend void write_checkpoint(io::CheckpointWriter& w, const RandomPolicy& p, bool /*with_replay*/) {
+    w.section("rng").put(p.rng_);
+  }
+  friend void read_checkpoint(const io::CheckpointReader& r, RandomPolicy& p) {
+    r.require_shape(p.shape_signature());
     Rng rng;
     r.read_exact("rng", std::span<Rng>(&rng, 1));
-    rng_ = rng;
+    p.rng_ = rng;
   }
 
  private:

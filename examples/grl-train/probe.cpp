@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     return with_policy<Environment>(cfg.algo, cfg.architecture, [&]<class Agent>(std::type_identity<Agent>) {
       if constexpr (requires { typename Agent::network_type; }) {
         Agent agent(cfg.agent);
-        agent.read_checkpoint(grl::io::CheckpointReader::from_file(dir / checkpoint_name));
+        grl::load_checkpoint(agent, dir / checkpoint_name);
         const char* names[] = {"left", "straight", "right"};
         std::printf("%s (%s, %s): one AV, speed 0.8 v_max, no other vehicle\n", std::string(to_string(cfg.algo)).c_str(),
                     cfg.preset.c_str(), std::string(architecture_names[static_cast<std::size_t>(cfg.architecture)]).c_str());

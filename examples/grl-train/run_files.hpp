@@ -5,7 +5,7 @@
 
 #include "config.hpp"
 
-#include <grl/io/binary.hpp>
+#include <grl/io/files.hpp>
 #include <grl/version.hpp>
 
 #include <chrono>
@@ -35,7 +35,7 @@ inline std::string utc_now() {
 }
 
 inline void write_text_atomic(const std::filesystem::path& path, const std::string& text) {
-  io::write_file_atomic(path, std::as_bytes(std::span(text.data(), text.size())));
+  io::write_file_atomic(path, std::string_view(text));
 }
 
 inline void write_json_atomic(const std::filesystem::path& path, const ordered_json& j) {

@@ -167,7 +167,7 @@ class TrainLoop {
       throw io::CheckpointError(reader.what() + ": training finished after " + std::to_string(s.train_done) +
                                 " episodes; a finished training cannot be extended to " +
                                 std::to_string(cfg_.episodes));
-    policy_.read_checkpoint(reader);
+    read_checkpoint(reader, policy_);
     state_ = std::move(s);
     resumed_ = true;
     progress_.note("resuming " + path.string() + ": " + std::to_string(state_.train_done) +
@@ -318,7 +318,7 @@ class TrainLoop {
   void checkpoint(bool with_replay) {
     const auto t0 = clock::now();
     io::CheckpointWriter w(policy_.shape_signature());
-    policy_.write_checkpoint(w, with_replay);
+    write_checkpoint(w, policy_, with_replay);
     state_.timing.io += seconds(t0, clock::now());  // counted before it is stored
     state_.write(w.section("trainer"));
     w.save(out_ / checkpoint_name);

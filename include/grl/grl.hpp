@@ -15,5 +15,9 @@
 #include <grl/rl/q_network.hpp>
 #include <grl/rl/agents.hpp>
 #include <grl/replay/replay_buffer.hpp>
+#include <grl/replay/persist.hpp>
 #include <grl/io/checkpoint.hpp>
+#include <grl/io/files.hpp>
+#include <grl/io/hash.hpp>
+#include <grl/rl/agent_checkpoint.hpp>
 #include <grl/env/leader_lane_env.hpp>

@@ -5,6 +5,7 @@
 // format and the loading code are the same for every network size.
 
 #include <grl/rl/agent.hpp>
+#include <grl/rl/agent_checkpoint.hpp>
 #include <grl/rl/heads.hpp>
 #include <grl/rl/q_network.hpp>
 

@@ -1,5 +1,5 @@
 // libFuzzer harness for the checkpoint reader and the agent's section parsing
-// (include/grl/io/checkpoint.hpp, binary.hpp, Agent::read_checkpoint, ReplayBuffer::read).
+// (include/grl/io/checkpoint.hpp, binary.hpp, grl::read_checkpoint, grl::read_replay).
 //
 // Each input is a checkpoint file. It is loaded twice: as it is (exercises magic, version,
 // length and checksum checks), and with the header's payload length and FNV-1a checksum
@@ -46,7 +46,7 @@ void load_and_use(std::vector<std::byte> bytes) {
     grl::fuzz::AllocWatch watch;
     try {
       grl::io::CheckpointReader reader(std::move(bytes), "checkpoint 'fuzz'");
-      agent.read_checkpoint(reader);
+      grl::read_checkpoint(reader, agent);
       loaded = true;
     } catch (const grl::io::CheckpointError&) {
       // the documented outcome for a bad file

@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(dir);
   using grl::fuzz::TinyAgent;
   TinyAgent agent(grl::fuzz::tiny_parameters());
-  agent.save(dir / "fresh_no_replay.ckpt");
+  grl::save_checkpoint(agent, dir / "fresh_no_replay.ckpt");
   // Episodes of 5 steps: the last one ends with done, so the replay holds closed episodes.
   auto run_steps = [&agent](int first, int count) {
     for (int t = first; t < first + count; ++t) {
@@ -29,10 +29,10 @@ int main(int argc, char** argv) {
     }
   };
   run_steps(0, 7);  // mid-episode: the replay's newest state is open
-  agent.save(dir / "mid_episode_replay.ckpt", true);
-  agent.save(dir / "mid_episode_no_replay.ckpt", false);
+  grl::save_checkpoint(agent, dir / "mid_episode_replay.ckpt", true);
+  grl::save_checkpoint(agent, dir / "mid_episode_no_replay.ckpt", false);
   run_steps(7, 18);  // past the capacity of 16: the ring has wrapped
-  agent.save(dir / "wrapped_replay.ckpt", true);
+  grl::save_checkpoint(agent, dir / "wrapped_replay.ckpt", true);
   std::printf("wrote 4 checkpoints to %s\n", dir.c_str());
   return 0;
 }

@@ -30,7 +30,7 @@ std::vector<std::byte> checkpoint_with_replay() {
                   grl::StepResult{1.0, false, false});
   }
   grl::io::CheckpointWriter w(agent.shape_signature());
-  agent.write_checkpoint(w, true);
+  grl::write_checkpoint(w, agent, true);
   return w.serialise();
 }
 
@@ -54,7 +54,7 @@ void fix_header(std::vector<std::byte>& file) {
 std::string load_error(std::vector<std::byte> file) {
   TinyAgent agent(grl::fuzz::tiny_parameters());
   try {
-    agent.read_checkpoint(grl::io::CheckpointReader(std::move(file), "checkpoint 'test'"));
+    grl::read_checkpoint(grl::io::CheckpointReader(std::move(file), "checkpoint 'test'"), agent);
   } catch (const grl::io::CheckpointError& e) {
     return e.what();
   }
@@ -82,9 +82,9 @@ TEST_CASE("a replay action beyond the agent's actions is rejected at load, namin
 
   // An agent whose replay failed to load keeps none of it (it would be sampled otherwise).
   TinyAgent agent(grl::fuzz::tiny_parameters());
-  agent.read_checkpoint(grl::io::CheckpointReader(valid, "checkpoint 'valid'"));
+  grl::read_checkpoint(grl::io::CheckpointReader(valid, "checkpoint 'valid'"), agent);
   REQUIRE(agent.replay().size() == 3);
-  CHECK_THROWS_AS(agent.read_checkpoint(grl::io::CheckpointReader(file, "checkpoint 'test'")),
+  CHECK_THROWS_AS(grl::read_checkpoint(grl::io::CheckpointReader(file, "checkpoint 'test'"), agent),
                   grl::io::CheckpointError);
   CHECK(agent.replay().size() == 0);
 }

@@ -1,6 +1,7 @@
 // Replay buffer: round trip, bit-packing, next-state linkage, episode boundaries,
 // wrap-around, chunked growth, sampling and the checkpoint dump.
 
+#include <grl/replay/persist.hpp>
 #include <grl/replay/replay_buffer.hpp>
 
 #include <doctest/doctest.h>
@@ -260,10 +261,10 @@ TEST_CASE("the checkpoint dump restores the buffer exactly and rejects damage") 
     s = next;
   }
   grl::io::ByteWriter w;
-  buf.write(w);
+  grl::write_replay(w, buf);
   Buffer copy(10, 4);
   grl::io::ByteReader r(w.bytes(), "test");
-  copy.read(r);
+  grl::read_replay(r, copy);
   CHECK(r.remaining() == 0);
   CHECK(copy.size() == buf.size());
   CHECK(copy.stored_states() == buf.stored_states());
@@ -286,12 +287,12 @@ TEST_CASE("the checkpoint dump restores the buffer exactly and rejects damage") 
   SUBCASE("truncated dump") {
     grl::io::ByteReader cut(w.bytes().first(w.size() - 1), "cut");
     Buffer other(10);
-    CHECK_THROWS_AS(other.read(cut), grl::io::CheckpointError);
+    CHECK_THROWS_AS(grl::read_replay(cut, other), grl::io::CheckpointError);
   }
   SUBCASE("other capacity") {
     grl::io::ByteReader rr(w.bytes(), "cap");
     Buffer other(11);
-    CHECK_THROWS_WITH_AS(other.read(rr), doctest::Contains("capacity 10"), grl::io::CheckpointError);
+    CHECK_THROWS_WITH_AS(grl::read_replay(rr, other), doctest::Contains("capacity 10"), grl::io::CheckpointError);
   }
 }
 

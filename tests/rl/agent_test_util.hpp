@@ -3,6 +3,7 @@
 // act/step/observe loop.
 
 #include <grl/env/leader_lane_env.hpp>
+#include <grl/rl/agent_checkpoint.hpp>
 #include <grl/rl/agents.hpp>
 
 namespace grl_test {

@@ -203,9 +203,9 @@ TEST_CASE_TEMPLATE("save and load: identical Q, weights and continued training",
                    SmallD3QN) {
   Agent agent = trained<Agent>(11, 150);
   const auto path = temp_file("grl_test_agent_roundtrip.ckpt");
-  agent.save(path, true);
+  grl::save_checkpoint(agent, path, true);
   Agent restored(short_warmup(99));  // other seed: everything must come from the file
-  restored.load(path);
+  grl::load_checkpoint(restored, path);
   Env env;
   const auto s = env.reset(4242);
   const auto q1 = agent.q_values(s).topRows(N).eval();
@@ -225,9 +225,9 @@ TEST_CASE_TEMPLATE("save and load: identical Q, weights and continued training",
   CHECK(std::equal(agent.network().parameters().begin(), agent.network().parameters().end(),
                    restored.network().parameters().begin()));
   // Without replay the file is much smaller and the replay of the loader stays as it was.
-  agent.save(path, false);
+  grl::save_checkpoint(agent, path, false);
   Agent fresh(fast_parameters(1));
-  fresh.load(path);
+  grl::load_checkpoint(fresh, path);
   CHECK(fresh.replay().size() == 0);
   CHECK(fresh.q_values(s).topRows(N).eval() == agent.q_values(s).topRows(N).eval());
   fs::remove(path);
@@ -236,25 +236,25 @@ TEST_CASE_TEMPLATE("save and load: identical Q, weights and continued training",
 TEST_CASE("loading into another network or agent fails and names what differs") {
   SmallDQN agent(fast_parameters(1));
   const auto path = temp_file("grl_test_agent_mismatch.ckpt");
-  agent.save(path);
+  grl::save_checkpoint(agent, path);
   SUBCASE("another head") {
     SmallDuelingDQN other(fast_parameters(1));
-    CHECK_THROWS_WITH_AS(other.load(path), doctest::Contains("differs"), grl::io::CheckpointError);
+    CHECK_THROWS_WITH_AS(grl::load_checkpoint(other, path), doctest::Contains("differs"), grl::io::CheckpointError);
   }
   SUBCASE("another number of slots") {
     grl::DQNAgent<10, 8, 3> other(fast_parameters(1));
-    CHECK_THROWS_WITH_AS(other.load(path), doctest::Contains("'N=8' in the file, 'N=10' in this network"),
+    CHECK_THROWS_WITH_AS(grl::load_checkpoint(other, path), doctest::Contains("'N=8' in the file, 'N=10' in this network"),
                          grl::io::CheckpointError);
   }
   SUBCASE("another target rule, same network") {
     SmallDoubleDQN other(fast_parameters(1));
-    CHECK_THROWS_WITH_AS(other.load(path), doctest::Contains("plain target rule, this agent uses double"),
+    CHECK_THROWS_WITH_AS(grl::load_checkpoint(other, path), doctest::Contains("plain target rule, this agent uses double"),
                          grl::io::CheckpointError);
   }
   SUBCASE("the failed load leaves the agent unchanged") {
     SmallDoubleDQN other(fast_parameters(1));
     const std::vector<float> before(other.network().parameters().begin(), other.network().parameters().end());
-    CHECK_THROWS(other.load(path));
+    CHECK_THROWS(grl::load_checkpoint(other, path));
     CHECK(std::equal(before.begin(), before.end(), other.network().parameters().begin()));
   }
   fs::remove(path);
@@ -264,7 +264,7 @@ TEST_CASE("damaged checkpoint files fail with a clear error") {
   const auto path = temp_file("grl_test_agent_corrupt.ckpt");
   // Built once: doctest re-runs the body for every subcase.
   static const std::vector<char> bytes = [&] {
-    trained<SmallD3QN>(3, 120).save(path, true);
+    grl::save_checkpoint(trained<SmallD3QN>(3, 120), path, true);
     std::vector<char> b(fs::file_size(path));
     std::ifstream(path, std::ios::binary).read(b.data(), static_cast<std::streamsize>(b.size()));
     return b;
@@ -275,24 +275,24 @@ TEST_CASE("damaged checkpoint files fail with a clear error") {
   SmallD3QN other(fast_parameters(1));
   SUBCASE("truncated") {
     write(std::vector<char>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(bytes.size() / 2)));
-    CHECK_THROWS_WITH_AS(other.load(path), doctest::Contains("truncated"), grl::io::CheckpointError);
+    CHECK_THROWS_WITH_AS(grl::load_checkpoint(other, path), doctest::Contains("truncated"), grl::io::CheckpointError);
   }
   SUBCASE("a flipped byte in the weights") {
     auto b = bytes;
     b[b.size() / 3] ^= 0x40;
     write(b);
-    CHECK_THROWS_WITH_AS(other.load(path), doctest::Contains("checksum mismatch"), grl::io::CheckpointError);
+    CHECK_THROWS_WITH_AS(grl::load_checkpoint(other, path), doctest::Contains("checksum mismatch"), grl::io::CheckpointError);
   }
   SUBCASE("not a checkpoint") {
     write(std::vector<char>(100, 'x'));
-    CHECK_THROWS_WITH_AS(other.load(path), doctest::Contains("bad magic"), grl::io::CheckpointError);
+    CHECK_THROWS_WITH_AS(grl::load_checkpoint(other, path), doctest::Contains("bad magic"), grl::io::CheckpointError);
   }
   SUBCASE("another replay capacity") {
     grl::AgentParameters p = fast_parameters(1);
     p.replay_capacity = 100;
     SmallD3QN small(p);
     write(bytes);
-    CHECK_THROWS_WITH_AS(small.load(path), doctest::Contains("replay capacity 5000"), grl::io::CheckpointError);
+    CHECK_THROWS_WITH_AS(grl::load_checkpoint(small, path), doctest::Contains("replay capacity 5000"), grl::io::CheckpointError);
   }
   fs::remove(path);
 }

@@ -1,16 +1,12 @@
 #pragma once
-// Little-endian byte buffers for checkpoints: a writer that appends plain values, a reader
-// that checks every length against the bytes that are really there (so a corrupt length can
-// never make us allocate or read past the file), FNV-1a, and whole-file read / atomic write.
+// Little-endian byte buffers for checkpoints: a writer that appends plain values, and a
+// reader that checks every length against the bytes that are really there (so a corrupt
+// length can never make us allocate or read past the file).
 
 #include <bit>
-#include <cerrno>
 #include <cstddef>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -28,16 +24,6 @@ class CheckpointError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-
-/// 64-bit FNV-1a over bytes, continuing from `hash`.
-inline std::uint64_t fnv1a64(std::span<const std::byte> bytes,
-                             std::uint64_t hash = 0xcbf29ce484222325ULL) {
-  for (std::byte b : bytes) {
-    hash ^= static_cast<std::uint64_t>(b);
-    hash *= 0x100000001b3ULL;
-  }
-  return hash;
-}
 
 template <class T>
 concept TriviallyCopyable = std::is_trivially_copyable_v<T>;
@@ -119,64 +105,5 @@ class ByteReader {
   std::size_t pos_ = 0;
   std::string what_;
 };
-
-/// The whole file; the buffer is sized from the file's real size, nothing else.
-inline std::vector<std::byte> read_file_bytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw CheckpointError("cannot open '" + path.string() + "' for reading: " +
-                          std::strerror(errno));
-  }
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<std::streamoff>(in.tellg());
-  if (size < 0) throw CheckpointError("cannot determine the size of '" + path.string() + "'");
-  in.seekg(0, std::ios::beg);
-  std::vector<std::byte> bytes(static_cast<std::size_t>(size));
-  in.read(reinterpret_cast<char*>(bytes.data()), size);
-  if (in.gcount() != size) {
-    throw CheckpointError("short read of '" + path.string() + "': " +
-                          std::to_string(in.gcount()) + " of " + std::to_string(size) + " bytes");
-  }
-  return bytes;
-}
-
-/// Writes the pieces, in order, to `<path>.tmp`, flushes, then renames over `path`: a reader
-/// sees the old file or the new one, never a half-written one (rename is atomic on POSIX
-/// within one filesystem).
-inline void write_file_atomic(const std::filesystem::path& path,
-                              std::span<const std::span<const std::byte>> pieces) {
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  {
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (f == nullptr) {
-      throw std::runtime_error("cannot open '" + tmp.string() + "' for writing: " +
-                               std::strerror(errno));
-    }
-    std::size_t written = 0, total = 0;
-    for (const auto& piece : pieces) {
-      total += piece.size();
-      if (!piece.empty()) written += std::fwrite(piece.data(), 1, piece.size(), f);
-    }
-    const bool ok = written == total && std::fflush(f) == 0;
-    if (std::fclose(f) != 0 || !ok) {
-      std::filesystem::remove(tmp);
-      throw std::runtime_error("writing '" + tmp.string() + "' failed after " +
-                               std::to_string(written) + " of " + std::to_string(total) +
-                               " bytes");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw std::runtime_error("cannot rename '" + tmp.string() + "' to '" + path.string() +
-                             "': " + ec.message());
-  }
-}
-
-inline void write_file_atomic(const std::filesystem::path& path, std::span<const std::byte> bytes) {
-  write_file_atomic(path, std::span<const std::span<const std::byte>>(&bytes, 1));
-}
 
 }  // namespace grl::io

@@ -16,6 +16,8 @@
 // allocate at most its own size. Writes go through a temp file and a rename.
 
 #include <grl/io/binary.hpp>
+#include <grl/io/files.hpp>
+#include <grl/io/hash.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -135,7 +137,7 @@ class CheckpointWriter {
         pieces.push_back(data.bytes());
       }
       std::uint64_t length = 0;
-      std::uint64_t checksum = fnv1a64({});
+      std::uint64_t checksum = fnv1a64_offset;
       for (std::size_t i = 1; i < pieces.size(); ++i) {
         length += pieces[i].size();
         checksum = fnv1a64(pieces[i], checksum);
@@ -256,11 +258,7 @@ class CheckpointReader {
   [[noreturn]] void fail(const std::string& message) const {
     throw CheckpointError(what_ + ": " + message);
   }
-  static std::string hex(std::uint64_t v) {
-    char buf[19];
-    std::snprintf(buf, sizeof buf, "0x%016llx", static_cast<unsigned long long>(v));
-    return buf;
-  }
+  static std::string hex(std::uint64_t v) { return "0x" + hex16(v); }
 
   std::vector<std::byte> bytes_;
   std::string what_;

@@ -1,6 +1,6 @@
 #pragma once
 // Per-episode metric logs: one row per episode as CSV and as JSON Lines, each row flushed as
-// it is written so that a crash or a kill loses nothing already logged. Standard library only.
+// it is written so that a crash or a kill loses nothing already logged.
 //
 //   grl::io::MetricsLog log(dir, "train", {"episode", "reward", "loss"});
 //   log.write({grl::io::MetricValue(1), 3.5, std::nan("")});   // loss: empty / null
@@ -9,6 +9,8 @@
 // equals the value written and two runs that compute the same values write the same bytes.
 // A non-finite real is an empty CSV cell and a JSON null (JSON has no NaN): the reference
 // logs leave loss and average_q empty before the first update, and so do we.
+
+#include <grl/io/files.hpp>
 
 #include <charconv>
 #include <cmath>
@@ -82,14 +84,9 @@ inline std::vector<std::string> keep_lines(const std::filesystem::path& path, st
                              std::to_string(lines.size()) + " lines; resuming needs at least " +
                              std::to_string(keep));
   in.close();
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    for (const auto& l : lines) out << l << '\n';
-    out.flush();
-    if (!out) throw std::runtime_error("metrics log: cannot write '" + tmp.string() + "'");
-  }
-  std::filesystem::rename(tmp, path);
+  std::string text;
+  for (const auto& l : lines) (text += l) += '\n';
+  write_file_atomic(path, std::string_view(text));
   return lines;
 }
 

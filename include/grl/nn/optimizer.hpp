@@ -83,7 +83,6 @@ class Adam {
   }
   std::size_t size() const { return n_; }
   const AdamOptions& options() const { return options_; }
-  void set_learning_rate(double lr) { options_.lr = lr; }
 
  private:
   std::size_t n_;

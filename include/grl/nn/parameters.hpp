@@ -30,8 +30,9 @@ void soft_update(std::span<Scalar> dst, std::span<const Scalar> src, double tau)
   detail::check_same_length("soft_update", dst.size(), src.size());
   if (!(tau >= 0 && tau <= 1))
     throw std::invalid_argument("soft_update: tau = " + std::to_string(tau) + ", expected 0 <= tau <= 1");
-  const Scalar t = static_cast<Scalar>(tau), keep = static_cast<Scalar>(1 - tau);
-  for (std::size_t i = 0; i < dst.size(); ++i) dst[i] = keep * dst[i] + t * src[i];
+  // 1 − τ in Scalar arithmetic, so τ and 1 − τ are the pair the caller's precision gives.
+  const Scalar t = static_cast<Scalar>(tau), keep = Scalar(1) - t;
+  for (std::size_t i = 0; i < dst.size(); ++i) dst[i] = t * src[i] + keep * dst[i];
 }
 
 }  // namespace grl

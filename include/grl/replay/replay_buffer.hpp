@@ -11,7 +11,6 @@
 // into a caller-owned, preallocated ReplaySample.
 
 #include <grl/graph/observation.hpp>
-#include <grl/io/binary.hpp>
 #include <grl/nn/random.hpp>
 
 #include <algorithm>
@@ -223,66 +222,61 @@ class ReplayBuffer {
     open_ = false;
   }
 
-  /// Binary dump for checkpoints (entries as stored; same build and shapes to read back).
-  void write(io::ByteWriter& w) const {
-    w.put<std::int64_t>(capacity_);
-    w.put<std::int64_t>(static_cast<std::int64_t>(sizeof(Entry)));
-    w.put<std::int64_t>(stored_);
-    w.put<std::int64_t>(transitions_);
-    w.put<std::int64_t>(write_);
-    w.put<std::uint8_t>(open_ ? 1 : 0);
-    w.reserve(w.size() + static_cast<std::size_t>(stored_) * sizeof(Entry));
-    for (std::int64_t begin = 0; begin < stored_; begin += chunk_) {  // a chunk is contiguous
+  /// The ring's bookkeeping; with the entries it is the buffer's whole state.
+  struct Counters {
+    std::int64_t stored = 0;       ///< entries holding a state (≤ capacity)
+    std::int64_t transitions = 0;  ///< entries carrying a transition
+    std::int64_t write = 0;        ///< ring position of the next state
+    bool open = false;             ///< the newest state may be continued by the next push
+  };
+  Counters counters() const { return {stored_, transitions_, write_, open_}; }
+
+  /// Calls f(bytes) for the stored entries in ring order, one contiguous run per chunk
+  /// (for persistence: the bytes are Entry objects as stored).
+  template <class Visit>
+  void for_each_stored_run(Visit&& f) const {
+    for (std::int64_t begin = 0; begin < stored_; begin += chunk_) {
       const auto n = static_cast<std::size_t>(std::min(chunk_, stored_ - begin));
-      w.append(&entry(begin), n * sizeof(Entry));
+      f(std::as_bytes(std::span<const Entry>(&entry(begin), n)));
     }
   }
-  /// `action_limit`: actions of present slots must be below it (the agent passes its action
-  /// count: a stored action indexes a Q row at every later update).
-  void read(io::ByteReader& r, int action_limit = 256) {
-    const auto capacity = r.get<std::int64_t>("replay capacity");
-    if (capacity != capacity_) {
-      throw io::CheckpointError(r.what() + ": replay capacity " + std::to_string(capacity) +
-                                ", this buffer has " + std::to_string(capacity_));
+
+  /// Replaces the contents by `c` and the stored entries `bytes` (stored × sizeof(Entry),
+  /// as for_each_stored_run gave them). Checks that counters and entries agree and that every
+  /// stored action of a present slot is below `action_limit` (the agent passes its action
+  /// count: a stored action indexes a Q row at every later update). Throws
+  /// std::invalid_argument naming the inconsistency; the buffer is then empty.
+  void restore(const Counters& c, std::span<const std::byte> bytes, int action_limit = 256) {
+    if (c.stored < 0 || c.stored > capacity_ || c.transitions < 0 ||
+        c.transitions > std::max<std::int64_t>(c.stored - 1, 0) || c.write < 0 || c.write >= capacity_ ||
+        (c.stored < capacity_ && c.write != c.stored)) {
+      clear();
+      throw std::invalid_argument("inconsistent replay counters (stored " + std::to_string(c.stored) +
+                                  ", transitions " + std::to_string(c.transitions) + ", write position " +
+                                  std::to_string(c.write) + ", capacity " + std::to_string(capacity_) + ")");
     }
-    const auto entry_size = r.get<std::int64_t>("replay entry size");
-    if (entry_size != static_cast<std::int64_t>(sizeof(Entry))) {
-      throw io::CheckpointError(r.what() + ": replay entry size " + std::to_string(entry_size) +
-                                ", expected " + std::to_string(sizeof(Entry)));
+    if (bytes.size() != static_cast<std::size_t>(c.stored) * sizeof(Entry)) {
+      clear();
+      throw std::invalid_argument("replay entries of " + std::to_string(bytes.size()) + " bytes, expected " +
+                                  std::to_string(c.stored) + " × " + std::to_string(sizeof(Entry)));
     }
-    const auto stored = r.get<std::int64_t>("replay stored states");
-    const auto transitions = r.get<std::int64_t>("replay transitions");
-    const auto write_pos = r.get<std::int64_t>("replay write position");
-    const auto open = r.get<std::uint8_t>("replay open flag");
-    if (stored < 0 || stored > capacity_ || transitions < 0 || transitions > std::max<std::int64_t>(stored - 1, 0) ||
-        write_pos < 0 || write_pos >= capacity_ || open > 1 ||
-        (stored < capacity_ && write_pos != stored)) {
-      throw io::CheckpointError(r.what() + ": inconsistent replay counters (stored " +
-                                std::to_string(stored) + ", transitions " +
-                                std::to_string(transitions) + ", write position " +
-                                std::to_string(write_pos) + ")");
-    }
-    // Checked against the bytes present before any chunk is allocated.
-    auto bytes = r.take(static_cast<std::size_t>(stored) * sizeof(Entry), "replay entries");
     clear();
-    for (std::int64_t begin = 0; begin < stored; begin += chunk_) {
+    for (std::int64_t begin = 0; begin < c.stored; begin += chunk_) {
       ensure_allocated(begin);
-      const auto n = static_cast<std::size_t>(std::min(chunk_, stored - begin));
-      std::memcpy(&entry(begin), bytes.data() + static_cast<std::size_t>(begin) * sizeof(Entry),
-                  n * sizeof(Entry));
+      const auto n = static_cast<std::size_t>(std::min(chunk_, c.stored - begin));
+      std::memcpy(&entry(begin), bytes.data() + static_cast<std::size_t>(begin) * sizeof(Entry), n * sizeof(Entry));
     }
-    stored_ = stored;
-    transitions_ = transitions;
-    write_ = write_pos;
-    open_ = open != 0;
+    stored_ = c.stored;
+    transitions_ = c.transitions;
+    write_ = c.write;
+    open_ = c.open;
     // A transition's successor must be a stored state: the newest entry carries none.
     std::int64_t counted = 0;
     for (std::int64_t p = 0; p < stored_; ++p) counted += (entry(p).flags & flag_has_next) != 0;
     if (counted != transitions_ || (stored_ > 0 && (entry(newest()).flags & flag_has_next) != 0)) {
       clear();
-      throw io::CheckpointError(r.what() + ": replay entries disagree with the counters (" +
-                                std::to_string(counted) + " transitions flagged, " +
-                                std::to_string(transitions) + " recorded)");
+      throw std::invalid_argument("replay entries disagree with the counters (" + std::to_string(counted) +
+                                  " transitions flagged, " + std::to_string(c.transitions) + " recorded)");
     }
     for (std::int64_t p = 0; p < stored_; ++p) {
       const Entry& e = entry(p);
@@ -292,9 +286,9 @@ class ReplayBuffer {
         if (present && e.actions[static_cast<std::size_t>(n)] >= action_limit) {
           const int action = e.actions[static_cast<std::size_t>(n)];
           clear();
-          throw io::CheckpointError(r.what() + ": replay entry " + std::to_string(p) + " holds action " +
-                                    std::to_string(action) + " for slot " + std::to_string(n) +
-                                    ", expected 0.." + std::to_string(action_limit - 1));
+          throw std::invalid_argument("replay entry " + std::to_string(p) + " holds action " +
+                                      std::to_string(action) + " for slot " + std::to_string(n) + ", expected 0.." +
+                                      std::to_string(action_limit - 1));
         }
       }
     }

@@ -16,8 +16,8 @@
 
 #include <grl/env/environment.hpp>
 #include <grl/graph/observation.hpp>
-#include <grl/io/checkpoint.hpp>
 #include <grl/nn/optimizer.hpp>
+#include <grl/nn/parameters.hpp>
 #include <grl/nn/random.hpp>
 #include <grl/replay/replay_buffer.hpp>
 #include <grl/rl/exploration.hpp>
@@ -26,7 +26,6 @@
 
 #include <concepts>
 #include <cstdint>
-#include <filesystem>
 #include <limits>
 #include <span>
 #include <stdexcept>
@@ -35,6 +34,8 @@
 #include <vector>
 
 namespace grl {
+
+struct AgentPersistence;
 
 /// What the agent needs from a Q-network (GraphQNetwork satisfies it).
 template <class T>
@@ -210,14 +211,11 @@ class Agent {
 
   /// θ' ← τθ + (1 − τ)θ' (a plain copy for τ = 1).
   void sync_target() {
-    auto src = online_.parameters();
-    auto dst = target_.parameters();
-    const auto tau = static_cast<scalar_type>(params_.target_update_tau);
     if (params_.target_update_tau >= 1.0) {
-      std::copy(src.begin(), src.end(), dst.begin());
-      return;
+      copy_parameters<scalar_type>(target_.parameters(), online_.parameters());
+    } else {
+      soft_update<scalar_type>(target_.parameters(), online_.parameters(), params_.target_update_tau);
     }
-    for (std::size_t i = 0; i < dst.size(); ++i) dst[i] = tau * src[i] + (scalar_type(1) - tau) * dst[i];
   }
 
   /// Statistics since the last call (or construction), then starts a new accumulation.
@@ -249,101 +247,8 @@ class Agent {
   const replay_type& replay() const { return replay_; }
   std::string shape_signature() const { return online_.shape_signature(); }
 
-  // ---- checkpoints -------------------------------------------------------------------
-  /// Adds this agent's sections ("agent", "online", "target", "adam", "rng", "replay" when
-  /// with_replay) to a checkpoint whose signature is shape_signature(). Hyper-parameters are
-  /// not stored: they are the run's configuration, so load into an agent built with the same
-  /// AgentParameters (the seed may differ: the random stream comes from the file).
-  void write_checkpoint(io::CheckpointWriter& w, bool with_replay) const {
-    auto& meta = w.section("agent");
-    meta.put_string(Target::name);
-    meta.put<std::uint32_t>(sizeof(scalar_type));
-    meta.put<std::int64_t>(steps_);
-    meta.put<std::int64_t>(updates_);
-    meta.put<std::int64_t>(episode_steps_);
-    meta.put<std::int64_t>(episode_updates_);
-    meta.put<std::int64_t>(q_count_);
-    meta.put<double>(episode_reward_);
-    meta.put<double>(loss_sum_);
-    meta.put<double>(q_sum_);
-    meta.put<std::int64_t>(static_cast<std::int64_t>(adam_.step_count()));
-    w.section("online").put_span(std::span<const scalar_type>(online_.parameters()));
-    w.section("target").put_span(std::span<const scalar_type>(target_.parameters()));
-    w.section("adam").put_span(std::span<const scalar_type>(adam_.state()));
-    w.section("rng").put(rng_);
-    if (with_replay) replay_.write(w.section("replay"));
-  }
-
-  /// Restores the state written by write_checkpoint. Checks the network shape first (the
-  /// error names the differing shape); on any error the agent is left as it was, except
-  /// that a damaged replay section leaves the replay empty.
-  void read_checkpoint(const io::CheckpointReader& r) {
-    r.require_shape(shape_signature());
-    auto meta = r.section("agent");
-    const auto rule = meta.get_string("target rule", 64);
-    if (rule != Target::name) {
-      throw io::CheckpointError(r.what() + ": written by an agent with the " + rule +
-                                " target rule, this agent uses " + Target::name);
-    }
-    const auto scalar_size = meta.get<std::uint32_t>("scalar size");
-    if (scalar_size != sizeof(scalar_type)) {
-      throw io::CheckpointError(r.what() + ": scalars of " + std::to_string(scalar_size) +
-                                " bytes, this network uses " + std::to_string(sizeof(scalar_type)));
-    }
-    const auto steps = meta.get<std::int64_t>("steps");
-    const auto updates = meta.get<std::int64_t>("updates");
-    const auto episode_steps = meta.get<std::int64_t>("episode steps");
-    const auto episode_updates = meta.get<std::int64_t>("episode updates");
-    const auto q_count = meta.get<std::int64_t>("q count");
-    const auto episode_reward = meta.get<double>("episode reward");
-    const auto loss_sum = meta.get<double>("loss sum");
-    const auto q_sum = meta.get<double>("q sum");
-    const auto adam_steps = meta.get<std::int64_t>("adam steps");
-    if (steps < 0 || updates < 0 || adam_steps < 0 || episode_steps < 0 || episode_updates < 0 ||
-        q_count < 0) {
-      throw io::CheckpointError(r.what() + ": negative counters (steps " + std::to_string(steps) +
-                                ", updates " + std::to_string(updates) + ")");
-    }
-    std::vector<scalar_type> online(online_.parameters().size());
-    std::vector<scalar_type> target(target_.parameters().size());
-    std::vector<scalar_type> adam(adam_.state().size());
-    r.read_exact("online", std::span<scalar_type>(online));
-    r.read_exact("target", std::span<scalar_type>(target));
-    r.read_exact("adam", std::span<scalar_type>(adam));
-    Rng rng;
-    r.read_exact("rng", std::span<Rng>(&rng, 1));
-    if (r.has("replay")) {
-      auto rr = r.section("replay");
-      replay_.read(rr, num_actions);
-    }
-    std::copy(online.begin(), online.end(), online_.parameters().begin());
-    std::copy(target.begin(), target.end(), target_.parameters().begin());
-    std::copy(adam.begin(), adam.end(), adam_.state().begin());
-    adam_.set_step_count(adam_steps);
-    rng_ = rng;
-    steps_ = steps;
-    updates_ = updates;
-    episode_steps_ = episode_steps;
-    episode_updates_ = episode_updates;
-    q_count_ = q_count;
-    episode_reward_ = episode_reward;
-    loss_sum_ = loss_sum;
-    q_sum_ = q_sum;
-  }
-
-  /// Writes a checkpoint file atomically (temp file + rename).
-  void save(const std::filesystem::path& path, bool with_replay = false) const {
-    io::CheckpointWriter w(shape_signature());
-    write_checkpoint(w, with_replay);
-    w.save(path);
-  }
-  void load(const std::filesystem::path& path) {
-    read_checkpoint(io::CheckpointReader::from_file(path));
-  }
-
  private:
-  static_assert(std::is_trivially_copyable_v<Rng>,
-                "Agent: the random stream is checkpointed as its bytes");
+  friend struct AgentPersistence;  // checkpoints (rl/agent_checkpoint.hpp) read and restore the state
 
   /// The bookkeeping of observe(): counters, then an update and a target sync when due.
   void after_push(double reward) {

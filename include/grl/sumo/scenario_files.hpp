@@ -2,19 +2,18 @@
 // Scenario files of the ramp scenario generated from the run-time values: nodes, edges and
 // types (-> netconvert, cached by a hash of the inputs), routes and flows, sumocfg.
 
+#include <grl/io/files.hpp>
+#include <grl/io/hash.hpp>
 #include <grl/sumo/config_check.hpp>
 #include <grl/sumo/process.hpp>
 #include <grl/sumo/ramp_config.hpp>
 
 #include <cstdint>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <system_error>
-#include <unistd.h>
 
 namespace grl::sumo {
 
@@ -36,21 +35,6 @@ struct ScenarioFiles {
 
 namespace detail {
 
-/// FNV-1a, 64 bit: a stable hash of file contents (std::hash is not stable across builds).
-inline std::uint64_t fnv1a(const std::string& text, std::uint64_t h = 14695981039346656037ull) {
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
-inline std::string hex(std::uint64_t v) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
-  return buf;
-}
-
 inline std::string num(double v) {
   std::ostringstream s;
   s.precision(12);
@@ -58,18 +42,13 @@ inline std::string num(double v) {
   return s.str();
 }
 
-/// Writes via a temporary file and rename, so a concurrent reader never sees half a file.
+/// Atomic (temporary file + rename), so a concurrent reader never sees half a file.
 inline void write_file(const std::filesystem::path& path, const std::string& text) {
-  const auto tmp = path.string() + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("grl::sumo: cannot write '" + tmp + "' (work directory not writable?)");
+  try {
+    io::write_file_atomic(path, std::string_view(text));
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("grl::sumo: ") + e.what() + " (work directory not writable?)");
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("grl::sumo: cannot rename '" + tmp + "' to '" + path.string() + "': " + ec.message());
 }
 
 inline void make_dir(const std::filesystem::path& dir) {
@@ -181,8 +160,8 @@ inline ScenarioFiles prepare_scenario_files(const RampScenarioConfig& config, co
   for (const auto& o : net_options) net_key += o + "\n";
 
   ScenarioFiles files;
-  files.network_hash = detail::fnv1a(net_key);
-  const fs::path net_dir = root / ("net-" + detail::hex(files.network_hash));
+  files.network_hash = io::fnv1a64(net_key);
+  const fs::path net_dir = root / ("net-" + io::hex16(files.network_hash));
   files.network = net_dir / "ramp.net.xml";
   if (fs::exists(files.network)) {
     files.network_from_cache = true;
@@ -191,7 +170,7 @@ inline ScenarioFiles prepare_scenario_files(const RampScenarioConfig& config, co
     detail::write_file(net_dir / "ramp.nod.xml", nod);
     detail::write_file(net_dir / "ramp.edg.xml", edg);
     detail::write_file(net_dir / "ramp.typ.xml", typ);
-    const std::string tmp = files.network.string() + ".tmp" + std::to_string(::getpid());
+    const std::string tmp = io::temporary_path_for(files.network).string();
     std::vector<std::string> args = {"-n", (net_dir / "ramp.nod.xml").string(), "-e",
                                      (net_dir / "ramp.edg.xml").string(), "-t",
                                      (net_dir / "ramp.typ.xml").string()};
@@ -204,7 +183,7 @@ inline ScenarioFiles prepare_scenario_files(const RampScenarioConfig& config, co
   }
 
   const std::string rou = detail::routes_xml(config, counts);
-  const fs::path run_dir = root / ("scenario-" + detail::hex(detail::fnv1a(rou + "step-length " + detail::num(config.step_length), files.network_hash)));
+  const fs::path run_dir = root / ("scenario-" + io::hex16(io::fnv1a64(rou + "step-length " + detail::num(config.step_length), files.network_hash)));
   detail::make_dir(run_dir);
   files.routes = run_dir / "ramp.rou.xml";
   files.sumocfg = run_dir / "ramp.sumocfg";

@@ -61,9 +61,6 @@ class SumoSession {
     }
   }
 
-  /// True while a grl::sumo session exists in this process.
-  static bool any_live() { return live().load(); }
-
  private:
   static std::atomic<bool>& live() {
     static std::atomic<bool> flag{false};
