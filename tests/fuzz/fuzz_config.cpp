@@ -3,10 +3,16 @@
 // Properties:
 //   - the only exception is grl::train::ConfigError (the one main() maps to exit status 2);
 //   - an accepted configuration survives to_json -> text -> make_config unchanged (what
-//     config.json in a run directory and --resume rely on).
+//     config.json in a run directory and --resume rely on);
+//   - the library accepts what grl-train accepted: its validators and the components built
+//     from the agent's parameters (exploration, loss, replay) do not throw on it.
 // Anything else aborts, which libFuzzer reports as a finding.
 
 #include "config.hpp"
+
+#include <grl/replay/replay_buffer.hpp>
+#include <grl/rl/exploration.hpp>
+#include <grl/rl/targets.hpp>
 
 #include <cstddef>
 #include <cstdint>
@@ -53,5 +59,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     finding("the effective configuration does not read back:", std::string(e.what()) + " in " + first);
   }
   if (first != second) finding("the effective configuration changed on reading back:", first + " vs " + second);
+  try {
+    grl::validate(config.agent);
+    grl::sumo::validate(config.scenario);
+    const grl::Exploration exploration(config.agent);
+    const grl::ConfiguredLoss loss(config.agent);
+    const grl::ReplayBuffer<4, 2> replay(config.agent.replay_capacity);  // storage grows on push only
+    (void)exploration;
+    (void)loss;
+    (void)replay;
+  } catch (const std::exception& e) {
+    finding("grl-train accepted what the library rejects:", std::string(e.what()) + " in " + first);
+  }
   return 0;
 }

@@ -1,6 +1,7 @@
 grl_add_doctest(rl_targets SOURCES test_targets.cpp LABELS rl)
 grl_add_doctest(rl_checkpoint_format SOURCES test_checkpoint_format.cpp LABELS rl)
 grl_add_doctest(rl_exploration SOURCES test_exploration.cpp LABELS rl)
+grl_add_doctest(rl_parameters SOURCES test_parameters.cpp LABELS rl)
 grl_add_doctest(rl_agent SOURCES test_agent.cpp LABELS rl)
 grl_add_doctest(rl_agent_learning SOURCES test_agent_learning.cpp LABELS rl)
 # Its own binary: it replaces the global operator new to count allocations.

@@ -96,7 +96,7 @@ TEST_CASE("per-agent ε-greedy: each present slot draws its own coin") {
 
 TEST_CASE("ε outside [0, 1] or negative step counts are rejected with the value") {
   CHECK_THROWS_WITH_AS(grl::Exploration(params(grl::ExplorationMode::joint, 1.5, 0.1, 0)),
-                       doctest::Contains("epsilon_start 1.5"), std::invalid_argument);
+                       doctest::Contains("epsilon = 1.5"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(grl::Exploration(params(grl::ExplorationMode::joint, 0.5, 0.1, -3)),
-                       doctest::Contains("epsilon_decay_steps -3"), std::invalid_argument);
+                       doctest::Contains("epsilon_decay_steps = -3"), std::invalid_argument);
 }

@@ -141,7 +141,7 @@ TEST_CASE("Huber loss: quadratic inside κ, linear outside, clipped gradient") {
         doctest::Approx(5.25 / 3));
   p.huber_delta = 0.0;
   p.loss = grl::LossKind::huber;
-  CHECK_THROWS_WITH_AS(grl::HuberLoss{p}, doctest::Contains("huber_delta 0"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(grl::HuberLoss{p}, doctest::Contains("huber_delta = 0"), std::invalid_argument);
 }
 
 TEST_CASE("no present AV: zero loss and zero gradient") {

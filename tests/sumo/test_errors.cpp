@@ -76,7 +76,7 @@ TEST_CASE("bad configuration values are named with what was expected") {
   auto c = grl_test::sumo_config("errors_config");
   c.ramp_positions = {400.0, 200.0};
   const std::string msg = message_of([&] { Env env(c); });
-  CHECK(has(msg, "ramp_positions[1]"));
+  CHECK(has(msg, "ramp_positions = [400, 200]"));
   CHECK(has(msg, "driving order"));
   c = grl_test::sumo_config("errors_config");
   c.horizon = 0;

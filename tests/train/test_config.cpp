@@ -178,7 +178,7 @@ TEST_CASE("unknown keys are rejected at every level, naming the allowed keys") {
 
 TEST_CASE("wrong types are rejected with the value and the expected type") {
   check_rejected(R"({"learning_rate": "fast"})", "learning_rate", "= \"fast\" (string): expected a number > 0");
-  check_rejected(R"({"batch_size": 3.5})", "batch_size", "expected an integer in [1, 1000000]");
+  check_rejected(R"({"batch_size": 3.5})", "batch_size", "expected an integer in [1, 1048576]");
   check_rejected(R"({"batch_size": true})", "batch_size", "(boolean)");
   check_rejected(R"({"scenario": {"hv_hv_edges": 1}})", "scenario.hv_hv_edges", "expected true or false");
   check_rejected(R"({"scenario": {"ramp_positions": 200}})", "scenario.ramp_positions",
@@ -195,7 +195,7 @@ TEST_CASE("out-of-range values are rejected with the value and the range") {
   check_rejected(R"({"learning_rate": 0})", "learning_rate", "= 0 (integer): out of range; expected a number > 0");
   check_rejected(R"({"learning_rate": -1e-3})", "learning_rate", "= -0.001");
   check_rejected(R"({"adam_epsilon": 0})", "adam_epsilon", "expected a number > 0");
-  check_rejected(R"({"batch_size": 0})", "batch_size", "= 0 (integer): out of range; expected an integer in [1, 1000000]");
+  check_rejected(R"({"batch_size": 0})", "batch_size", "= 0 (integer): out of range; expected an integer in [1, 1048576]");
   check_rejected(R"({"epsilon": 1.5})", "epsilon", "expected a number in [0, 1]");
   check_rejected(R"({"epsilon": -0.1})", "epsilon", "expected a number in [0, 1]");
   check_rejected(R"({"epsilon_end": 2})", "epsilon_end", "expected a number in [0, 1]");
@@ -222,14 +222,14 @@ TEST_CASE("out-of-range values are rejected with the value and the range") {
 }
 
 TEST_CASE("ramps must lie inside the highway in increasing order") {
-  const std::string range = "expected 0 < first < second < scenario.highway_length (500)";
+  const std::string range = "expected 0 < first < second < highway_length (500)";
   check_rejected(R"({"scenario": {"ramp_positions": [400, 200]}})", "scenario.ramp_positions", "[400, 200]");
   check_rejected(R"({"scenario": {"ramp_positions": [200, 200]}})", "scenario.ramp_positions", range);
   check_rejected(R"({"scenario": {"ramp_positions": [200, 600]}})", "scenario.ramp_positions", range);
   check_rejected(R"({"scenario": {"ramp_positions": [-5, 300]}})", "scenario.ramp_positions", range);
   // The highway shrinking under the default ramps is the same fault.
   check_rejected(R"({"scenario": {"highway_length": 300}})", "scenario.ramp_positions",
-                 "scenario.highway_length (300)");
+                 "highway_length (300)");
 }
 
 TEST_CASE("replay capacity must fit in memory and hold a batch") {
@@ -240,6 +240,9 @@ TEST_CASE("replay capacity must fit in memory and hold a batch") {
   check_rejected(R"({"replay_capacity": 16, "replay_start_size": 8})", "batch_size",
                  "expected at most replay_capacity (16)");
   check_rejected(R"({"replay_capacity": 100})", "replay_start_size", "at most replay_capacity (100)");
+  // What the agent would refuse is refused here, by the key, with the same range.
+  check_rejected(R"({"replay_capacity": 1, "batch_size": 1, "replay_start_size": 1})", "replay_capacity",
+                 "out of range; expected an integer in [2, ");
 }
 
 TEST_CASE("a document that is not a JSON object, or not JSON, is rejected") {

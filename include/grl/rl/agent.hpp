@@ -92,7 +92,7 @@ class Agent {
   using replay_type = ReplayBuffer<num_nodes, num_features, scalar_type>;
 
   explicit Agent(const AgentParameters& p = {})
-      : params_(validated(p)),
+      : params_(validate(p)),
         online_(static_cast<int>(p.batch_size), p.seed),
         target_(online_),
         adam_(online_.parameters().size(), adam_options(p)),
@@ -261,31 +261,6 @@ class Agent {
     if (steps_ % params_.target_update_interval == 0) sync_target();
   }
 
-  static const AgentParameters& validated(const AgentParameters& p) {
-    auto fail = [](const std::string& what) {
-      throw std::invalid_argument("AgentParameters: " + what);
-    };
-    if (p.batch_size < 1 || p.batch_size > (1 << 20)) {
-      fail("batch_size " + std::to_string(p.batch_size) + ", expected 1..2^20");
-    }
-    if (!(p.gamma >= 0.0 && p.gamma <= 1.0)) fail("gamma " + std::to_string(p.gamma) + ", expected [0, 1]");
-    if (p.update_interval < 1) {
-      fail("update_interval " + std::to_string(p.update_interval) + ", expected ≥ 1");
-    }
-    if (p.target_update_interval < 1) {
-      fail("target_update_interval " + std::to_string(p.target_update_interval) + ", expected ≥ 1");
-    }
-    if (!(p.target_update_tau > 0.0 && p.target_update_tau <= 1.0)) {
-      fail("target_update_tau " + std::to_string(p.target_update_tau) + ", expected (0, 1]");
-    }
-    if (p.replay_start_size < 1) {
-      fail("replay_start_size " + std::to_string(p.replay_start_size) + ", expected ≥ 1");
-    }
-    if (p.replay_capacity < 2) {
-      fail("replay_capacity " + std::to_string(p.replay_capacity) + ", expected ≥ 2");
-    }
-    return p;
-  }
   static AdamOptions adam_options(const AgentParameters& p) {
     AdamOptions o;
     o.lr = p.learning_rate;

@@ -18,20 +18,8 @@ namespace grl {
 class Exploration {
  public:
   explicit Exploration(const AgentParameters& p)
-      : random_steps_(p.random_steps), start_(p.epsilon_start), end_(p.epsilon_end),
-        decay_(p.epsilon_decay_steps), mode_(p.exploration) {
-    auto in_unit = [](double e) { return e >= 0.0 && e <= 1.0; };
-    if (!in_unit(start_) || !in_unit(end_)) {
-      throw std::invalid_argument("Exploration: epsilon_start " + std::to_string(start_) +
-                                  ", epsilon_end " + std::to_string(end_) +
-                                  ", expected both in [0, 1]");
-    }
-    if (random_steps_ < 0 || decay_ < 0) {
-      throw std::invalid_argument("Exploration: random_steps " + std::to_string(random_steps_) +
-                                  ", epsilon_decay_steps " + std::to_string(decay_) +
-                                  ", expected both ≥ 0");
-    }
-  }
+      : random_steps_(validate(p).random_steps), start_(p.epsilon_start), end_(p.epsilon_end),
+        decay_(p.epsilon_decay_steps), mode_(p.exploration) {}
 
   bool in_random_phase(std::int64_t step) const { return step < random_steps_; }
 

@@ -3,15 +3,24 @@
 // paper is silent, the reference code's). Override by deriving or by assignment:
 //   struct MyParams : grl::AgentParameters { MyParams() { gamma = 0.99; } };
 
+#include <grl/util/fields.hpp>
+
+#include <array>
+#include <concepts>
+#include <type_traits>
 #include <cstdint>
+#include <string>
+#include <string_view>
 
 namespace grl {
 
 enum class LossKind : std::uint8_t { squared, huber };
+inline constexpr std::array<std::string_view, 2> loss_kind_names{"squared", "huber"};
 enum class ExplorationMode : std::uint8_t {
   joint,     ///< the reference's: with probability ε the whole action vector is random
   per_agent  ///< each agent draws its own ε coin
 };
+inline constexpr std::array<std::string_view, 2> exploration_mode_names{"joint", "per_agent"};
 
 struct AgentParameters {
   // Optimiser (Adam).
@@ -50,6 +59,51 @@ struct AgentParameters {
 
   std::uint64_t seed = 1;
 };
+
+/// The field table of AgentParameters (see grl/util/fields.hpp): every key, member and range,
+/// in the order configuration files list them. `epsilon` is ε's start value (the paper's ε is
+/// constant: a reader may let it set the end value too). The seed is no field: a run derives
+/// it from its own.
+template <class Params, class Visitor>
+  requires std::same_as<std::remove_const_t<Params>, AgentParameters>
+void for_each_field(Params& p, Visitor&& v) {
+  using fields::IntRange;
+  using fields::Range;
+  v.real("learning_rate", p.learning_rate, Range::positive());
+  v.real("adam_beta1", p.adam_beta1, Range{0.0, 1.0, false, true});
+  v.real("adam_beta2", p.adam_beta2, Range{0.0, 1.0, false, true});
+  v.real("adam_epsilon", p.adam_epsilon, Range::positive());
+  v.real("gamma", p.gamma, Range::unit());
+  v.choice("loss", p.loss, loss_kind_names);
+  v.real("huber_delta", p.huber_delta, Range::positive());
+  v.integer("batch_size", p.batch_size, IntRange{1, std::int64_t{1} << 20});
+  v.integer("replay_capacity", p.replay_capacity, IntRange::at_least(2));  // a transition needs two states
+  v.integer("replay_start_size", p.replay_start_size, IntRange::at_least(1));
+  v.integer("update_interval", p.update_interval, IntRange::at_least(1));
+  v.integer("target_update_interval", p.target_update_interval, IntRange::at_least(1));
+  v.real("target_update_tau", p.target_update_tau, Range{0.0, 1.0, true, false});
+  v.integer("random_steps", p.random_steps, IntRange::at_least(0));
+  v.real("epsilon", p.epsilon_start, Range::unit());
+  v.real("epsilon_end", p.epsilon_end, Range::unit());
+  v.integer("epsilon_decay_steps", p.epsilon_decay_steps, IntRange::at_least(0));
+  v.choice("exploration", p.exploration, exploration_mode_names);
+}
+
+/// Throws ParameterError (a std::invalid_argument) naming the first field outside its range,
+/// or a pair of fields that cannot go together; returns p otherwise.
+inline const AgentParameters& validate(const AgentParameters& p) {
+  const fields::RangeCheck check("AgentParameters");
+  for_each_field(p, check);
+  if (p.batch_size > p.replay_capacity) {
+    check.fail("batch_size", std::to_string(p.batch_size),
+               "at most replay_capacity (" + std::to_string(p.replay_capacity) + ")");
+  }
+  if (p.replay_start_size > p.replay_capacity) {
+    check.fail("replay_start_size", std::to_string(p.replay_start_size),
+               "at most replay_capacity (" + std::to_string(p.replay_capacity) + "), or no update ever runs");
+  }
+  return p;
+}
 
 /// The reference code's values where they differ from the paper (docs/semantics.md).
 inline AgentParameters reference_code_parameters(bool plain_dqn) {

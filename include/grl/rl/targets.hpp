@@ -78,12 +78,7 @@ struct SquaredLoss {
 struct HuberLoss {
   double delta = 1.0;
   HuberLoss() = default;
-  explicit HuberLoss(const AgentParameters& p) : delta(p.huber_delta) {
-    if (!(delta > 0.0)) {
-      throw std::invalid_argument("HuberLoss: huber_delta " + std::to_string(delta) +
-                                  ", expected > 0");
-    }
-  }
+  explicit HuberLoss(const AgentParameters& p) : delta(validate(p).huber_delta) {}
   template <class S> S value(S d) const {
     const S k = static_cast<S>(delta);
     const S a = std::abs(d);

@@ -2,9 +2,13 @@
 // Run-time values of the ramp scenario (docs/semantics.md). Free of libsumo so that
 // configuration code and its tests build without SUMO; the adapter is <grl/sumo/ramp_env.hpp>.
 
+#include <grl/util/fields.hpp>
+
 #include <array>
+#include <concepts>
 #include <cstdint>
 #include <string>
+#include <type_traits>
 
 namespace grl::sumo {
 
@@ -70,6 +74,47 @@ struct RampScenarioConfig {
   std::string work_dir = "grl-sumo";  ///< generated scenario files and the netconvert cache
   std::string netconvert = "netconvert";  ///< program that builds the network (PATH lookup)
 };
+
+/// The field table of RewardWeights (grl/util/fields.hpp): magnitudes, the reward applies the signs.
+template <class W, class Visitor>
+  requires std::same_as<std::remove_const_t<W>, RewardWeights>
+void for_each_field(W& w, Visitor&& v) {
+  v.real("intention", w.intention, fields::Range::non_negative());
+  v.real("average_speed", w.average_speed, fields::Range::non_negative());
+  v.real("lane_change", w.lane_change, fields::Range::non_negative());
+  v.real("collision", w.collision, fields::Range::non_negative());
+}
+
+/// The field table of RampScenarioConfig, in the order configuration files list it. `mode`
+/// is no field: the caller sets it per phase (training, test, baseline).
+template <class C, class Visitor>
+  requires std::same_as<std::remove_const_t<C>, RampScenarioConfig>
+void for_each_field(C& c, Visitor&& v) {
+  using fields::IntRange;
+  using fields::Range;
+  v.real("highway_length", c.highway_length, Range::positive());
+  v.pair("ramp_positions", c.ramp_positions, Range::finite());  // 0 < first < second < length: validate()
+  v.real("ramp_length", c.ramp_length, Range::positive());
+  v.real("highway_speed_limit", c.highway_speed_limit, Range::positive());
+  v.real("ramp_speed_limit", c.ramp_speed_limit, Range::positive());
+  v.real("hv_max_speed", c.hv_max_speed, Range::positive());
+  v.real("av_max_speed", c.av_max_speed, Range::positive());
+  v.real("hv_inflow", c.hv_inflow, Range::positive());
+  v.real("av_inflow", c.av_inflow, Range::positive());
+  v.real("sensing_range", c.sensing_range, Range::non_negative());
+  v.flag("hv_hv_edges", c.hv_hv_edges);
+  v.nested("weights", c.weights);
+  v.real("agent_exit_bonus", c.agent_exit_bonus, Range::non_negative());
+  v.integer("lane_change_window", c.lane_change_window, IntRange{0, 1'000'000});
+  v.integer("warmup_steps", c.warmup_steps, IntRange{0, 1'000'000});
+  v.integer("horizon", c.horizon, IntRange{1, 100'000'000});
+  v.real("step_length", c.step_length, Range{0.0, 10.0, true, false});
+  v.integer("hv_lane_change_mode", c.hv_lane_change_mode, IntRange{0, 4095});  // SUMO bit fields
+  v.integer("av_rule_lane_change_mode", c.av_rule_lane_change_mode, IntRange{0, 4095});
+  v.integer("seed", c.seed, IntRange::at_least(0));
+  v.text("work_dir", c.work_dir, "a directory path");
+  v.text("netconvert", c.netconvert, "a program name or path");
+}
 
 /// The `paper` preset (the default).
 inline RampScenarioConfig paper_preset() { return RampScenarioConfig{}; }
