@@ -150,6 +150,11 @@ inline void validate(const TrainConfig& c, const ConfigLimits& limits = {}) {
     throw config_error(e, "scenario.");
   }
   const auto& a = c.agent;
+  if (a.replay_start_size > a.replay_capacity)  // the library allows it; a training run would never learn
+    throw ConfigError("replay_start_size",
+                      "key 'replay_start_size' = " + std::to_string(a.replay_start_size) +
+                          ": expected at most replay_capacity (" + std::to_string(a.replay_capacity) +
+                          "), or no update ever runs");
   const std::uint64_t memory = limits.memory_bytes ? limits.memory_bytes : physical_memory_bytes();
   const std::uint64_t per = limits.bytes_per_transition;
   const std::uint64_t max_capacity = per ? memory / per : memory;

@@ -303,17 +303,17 @@ TEST_CASE("invalid parameters are rejected with the field and value") {
     change(p);
     return p;
   };
-  CHECK_THROWS_WITH_AS(SmallDQN(with([](auto& p) { p.batch_size = 0; })), doctest::Contains("batch_size 0"),
+  CHECK_THROWS_WITH_AS(SmallDQN(with([](auto& p) { p.batch_size = 0; })), doctest::Contains("batch_size = 0"),
                        std::invalid_argument);
-  CHECK_THROWS_WITH_AS(SmallDQN(with([](auto& p) { p.gamma = 1.5; })), doctest::Contains("gamma 1.5"),
+  CHECK_THROWS_WITH_AS(SmallDQN(with([](auto& p) { p.gamma = 1.5; })), doctest::Contains("gamma = 1.5"),
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS(SmallDQN(with([](auto& p) { p.target_update_tau = 0; })),
-                       doctest::Contains("target_update_tau 0"), std::invalid_argument);
+                       doctest::Contains("target_update_tau = 0"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(SmallDQN(with([](auto& p) { p.update_interval = 0; })),
-                       doctest::Contains("update_interval 0"), std::invalid_argument);
+                       doctest::Contains("update_interval = 0"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(SmallDQN(with([](auto& p) { p.epsilon_start = 2; })),
-                       doctest::Contains("epsilon_start 2"), std::invalid_argument);
-  CHECK_THROWS_WITH_AS(SmallDQN(with([](auto& p) { p.learning_rate = -1; })), doctest::Contains("lr = -1"),
+                       doctest::Contains("epsilon = 2"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(SmallDQN(with([](auto& p) { p.learning_rate = -1; })), doctest::Contains("learning_rate = -1"),
                        std::invalid_argument);
 }
 

@@ -92,9 +92,10 @@ TEST_CASE("fields that cannot go together are named") {
   p.replay_start_size = 8;
   CHECK_THROWS_WITH_AS(grl::validate(p), doctest::Contains("batch_size = 32; expected at most replay_capacity (16)"),
                        grl::ParameterError);
+  // Updates that never start are the caller's choice (a benchmark drives update() itself).
   p.batch_size = 8;
   p.replay_start_size = 17;
-  CHECK(rejected_key(p) == "replay_start_size");
+  CHECK(rejected_key(p).empty());
 }
 
 TEST_CASE("the agent refuses what validate refuses, with the same error") {

@@ -98,10 +98,8 @@ inline const AgentParameters& validate(const AgentParameters& p) {
     check.fail("batch_size", std::to_string(p.batch_size),
                "at most replay_capacity (" + std::to_string(p.replay_capacity) + ")");
   }
-  if (p.replay_start_size > p.replay_capacity) {
-    check.fail("replay_start_size", std::to_string(p.replay_start_size),
-               "at most replay_capacity (" + std::to_string(p.replay_capacity) + "), or no update ever runs");
-  }
+  // replay_start_size > replay_capacity is allowed: observe() then never updates, for callers
+  // that drive update() themselves (benchmarks). A training run refuses it (grl-train).
   return p;
 }
 
