@@ -32,20 +32,12 @@ struct FastParameters : grl::AgentParameters {
   }
 };
 
-/// One episode. learn = true: explore and observe (the agent updates inside observe);
-/// false: greedy, no learning. Returns the episode's return.
+/// One episode of the agent protocol (a = act(s); r = env.step(a); observe(s, a, r, s', r)),
+/// as grl::run_episode runs it. learn = true: explore and observe (the agent updates inside
+/// observe); false: greedy, no learning. Returns the episode's return.
 template <class Agent>
 double run_episode(Agent& agent, Env& env, std::uint64_t seed, bool learn) {
-  typename Env::observation_type s = env.reset(seed);
-  double total = 0;
-  for (;;) {
-    const typename Agent::actions_type a = agent.act(s, /*explore=*/learn);
-    const grl::StepResult r = env.step(a);
-    if (learn) agent.observe(s, a, r.reward, env.observation(), r);
-    total += r.reward;
-    s = env.observation();  // a copy: the environment overwrites its observation each step
-    if (r.done || r.truncated) return total;
-  }
+  return grl::run_episode(agent, env, seed, learn).total_reward;
 }
 
 /// Greedy return over 100 evaluation episodes (seeds never used in training) divided by

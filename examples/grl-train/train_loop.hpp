@@ -20,9 +20,11 @@
 
 #include <grl/io/checkpoint.hpp>
 #include <grl/io/metrics_log.hpp>
+#include <grl/rl/episode.hpp>
 
 #include <chrono>
 #include <cmath>
+#include <concepts>
 #include <csignal>
 #include <cstdint>
 #include <filesystem>
@@ -136,11 +138,41 @@ extern "C" inline void on_stop_signal(int sig) {
 }
 }  // namespace detail
 
-template <class Env, class Policy>
+/// What the loop logs besides the reward, and needs for per-AV rewards: the step's four
+/// reward terms, the episode's metrics and each slot's reward share (RampEnvironment).
+template <class E>
+concept InstrumentedEnvironment = AgentRewardEnvironment<E> && requires(const E& e) {
+  { e.reward_terms().intention } -> std::convertible_to<double>;
+  { e.reward_terms().average_speed } -> std::convertible_to<double>;
+  { e.reward_terms().lane_change } -> std::convertible_to<double>;
+  { e.reward_terms().collision } -> std::convertible_to<double>;
+  { e.metrics().steps } -> std::convertible_to<std::int64_t>;
+  { e.metrics().own_ramp_exits } -> std::convertible_to<std::int64_t>;
+  { e.metrics().wrong_exits() } -> std::convertible_to<std::int64_t>;
+  { e.metrics().collisions } -> std::convertible_to<std::int64_t>;
+  { e.metrics().actions_total() } -> std::convertible_to<long>;
+  { e.metrics().commands_blocked } -> std::convertible_to<std::int64_t>;
+};
+
+/// A policy the loop can train, test and checkpoint: it acts and learns in Env (with per-AV
+/// rewards), reports its episode statistics and ε, and has checkpoint sections.
+template <class P, class Env>
+concept TrainablePolicy =
+    AgentRewardPolicy<P, Env> && std::constructible_from<P, const AgentParameters&> &&
+    requires(P& p, const P& cp, io::CheckpointWriter& w, const io::CheckpointReader& r) {
+      { p.take_episode_stats() } -> std::same_as<EpisodeStats>;
+      { cp.epsilon() } -> std::convertible_to<double>;
+      { cp.shape_signature() } -> std::convertible_to<std::string>;
+      write_checkpoint(w, cp, true);
+      read_checkpoint(r, p);
+    };
+
+template <InstrumentedEnvironment Env, TrainablePolicy<Env> Policy>
 class TrainLoop {
  public:
   using clock = std::chrono::steady_clock;
   using observation_type = typename Env::observation_type;
+  using actions_type = typename Env::actions_type;
 
   TrainLoop(const TrainConfig& cfg, std::filesystem::path out, std::int64_t checkpoint_every,
             std::int64_t stop_after, Progress& progress)
@@ -241,39 +273,38 @@ class TrainLoop {
     return -1;
   }
 
-  EpisodeRow episode(Env& env, std::int64_t number, std::uint64_t seed, bool learn) {
-    auto& t = state_.timing;
-    const auto t_start = clock::now();
-    observation_type s = env.reset(seed);
-    auto t_prev = clock::now();
-    t.sumo += seconds(t_start, t_prev);
-    EpisodeRow row;
-    row.episode = number;
-    for (;;) {
-      const auto a = policy_.act(s, learn);
-      const auto t_act = clock::now();
-      const StepResult r = env.step(a);
-      const auto t_env = clock::now();
+  /// The library's episode loop sees the clock and the reward terms through this hook.
+  struct EpisodeHook {
+    Timing& t;
+    EpisodeRow& row;
+    const Env& env;
+    clock::time_point prev;
+    void lap(double& into) {
+      const auto now = clock::now();
+      into += seconds(prev, now);
+      prev = now;
+    }
+    void after_reset(const observation_type&) { lap(t.sumo); }
+    void after_act(const actions_type&) { lap(t.act); }
+    void after_step(const StepResult&) {
+      lap(t.sumo);
       const auto& terms = env.reward_terms();
-      row.reward += r.reward;
       row.reward_intention += terms.intention;
       row.reward_speed += terms.average_speed;
       row.penalty_lane_change += terms.lane_change;
       row.penalty_collision += terms.collision;
-      t.act += seconds(t_prev, t_act);
-      t.sumo += seconds(t_act, t_env);
-      t_prev = t_env;
-      if (learn) {
-        if (cfg_.reward_assignment == RewardAssignment::per_agent)
-          policy_.observe(s, a, r.reward, env.agent_rewards(), env.observation(), r);
-        else
-          policy_.observe(s, a, r.reward, env.observation(), r);
-        t_prev = clock::now();
-        t.observe += seconds(t_env, t_prev);
-      }
-      if (r.done || r.truncated) break;
-      s = env.observation();
     }
+    void after_observe() { lap(t.observe); }
+  };
+
+  EpisodeRow episode(Env& env, std::int64_t number, std::uint64_t seed, bool learn) {
+    auto& t = state_.timing;
+    const auto t_start = clock::now();
+    EpisodeRow row;
+    row.episode = number;
+    const RewardSignal signal =
+        cfg_.reward_assignment == RewardAssignment::per_agent ? RewardSignal::per_agent : RewardSignal::shared;
+    row.reward = run_episode(policy_, env, seed, learn, signal, EpisodeHook{t, row, env, t_start}).total_reward;
     const EpisodeStats stats = policy_.take_episode_stats();
     const auto& m = env.metrics();
     row.steps = m.steps;

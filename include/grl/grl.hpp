@@ -14,6 +14,7 @@
 #include <grl/nn/parameters.hpp>
 #include <grl/rl/q_network.hpp>
 #include <grl/rl/agents.hpp>
+#include <grl/rl/episode.hpp>
 #include <grl/replay/replay_buffer.hpp>
 #include <grl/replay/persist.hpp>
 #include <grl/io/checkpoint.hpp>

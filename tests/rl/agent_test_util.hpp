@@ -1,10 +1,11 @@
 #pragma once
 // Shared by the agent tests: the small environment, the four agents on its shape, and the
-// act/step/observe loop.
+// library's episode loop returning the return.
 
 #include <grl/env/leader_lane_env.hpp>
 #include <grl/rl/agent_checkpoint.hpp>
 #include <grl/rl/agents.hpp>
+#include <grl/rl/episode.hpp>
 
 namespace grl_test {
 
@@ -35,19 +36,11 @@ inline grl::AgentParameters fast_parameters(std::uint64_t seed = 1) {
   return p;
 }
 
-/// One episode; learn = true explores and observes, false is greedy. Returns the return.
+/// One episode (grl::run_episode); learn = true explores and observes, false is greedy.
+/// Returns the return.
 template <class Agent>
 double run_episode(Agent& agent, Env& env, std::uint64_t seed, bool learn) {
-  typename Env::observation_type s = env.reset(seed);
-  double total = 0;
-  for (;;) {
-    const auto a = agent.act(s, learn);
-    const grl::StepResult r = env.step(a);
-    if (learn) agent.observe(s, a, r.reward, env.observation(), r);
-    total += r.reward;
-    s = env.observation();
-    if (r.done || r.truncated) return total;
-  }
+  return grl::run_episode(agent, env, seed, learn).total_reward;
 }
 
 /// Greedy return over `episodes` evaluation episodes as a fraction of the optimal return.

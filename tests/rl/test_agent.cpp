@@ -115,19 +115,26 @@ TEST_CASE("the schedule: random phase, first update at replay_start_size, every 
   p.epsilon_decay_steps = 40;
   SmallDQN agent(p);
   Env env;
-  auto s = env.reset(1);
-  std::int64_t expected_updates = 0;
-  for (int t = 1; t <= 100; ++t) {
-    CHECK(agent.epsilon() == doctest::Approx(t - 1 < 30 ? 1.0 : std::max(0.1, 0.5 - 0.01 * (t - 31))));
-    const auto a = agent.act(s);
-    const auto r = env.step(a);
-    agent.observe(s, a, r.reward, env.observation(), r);
-    // Transitions in the replay = t; updates at steps that are multiples of 4 once ≥ 25.
-    if (t >= 25 && t % 4 == 0) ++expected_updates;
-    CHECK(agent.updates() == expected_updates);
-    s = (r.done || r.truncated) ? env.reset(t + 1) : env.observation();
-  }
-  CHECK(agent.steps() == 100);
+  // Checked at every stage of the library's episode loop, over episodes until step 100.
+  struct Schedule {
+    SmallDQN& agent;
+    int t = 0;
+    std::int64_t expected_updates = 0;
+    void after_reset(const Env::observation_type&) { check_epsilon(); }
+    void after_observe() {
+      ++t;
+      // Transitions in the replay = t; updates at steps that are multiples of 4 once ≥ 25.
+      if (t >= 25 && t % 4 == 0) ++expected_updates;
+      CHECK(agent.updates() == expected_updates);
+      CHECK(agent.steps() == t);
+      check_epsilon();
+    }
+    void check_epsilon() const {  // ε the next act() uses, at agent step t
+      CHECK(agent.epsilon() == doctest::Approx(t < 30 ? 1.0 : std::max(0.1, 0.5 - 0.01 * (t - 30))));
+    }
+  } schedule{agent};
+  for (std::uint64_t e = 1; schedule.t < 100; ++e) grl::run_episode(agent, env, e, true, grl::RewardSignal::shared, schedule);
+  CHECK(agent.steps() == schedule.t);
 }
 
 TEST_CASE("greedy act does not touch the random stream or the counters") {
