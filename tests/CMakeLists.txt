@@ -25,12 +25,29 @@ function(grl_add_doctest name)
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 
-# grl_add_compile_fail(<name> <source> [LIBS <target>...])
-# The source must compile as it is and must fail to compile with -DGRL_SHOULD_FAIL
-# (the Eigen failtest pattern): the first run proves the file is otherwise valid, so the
-# expected failure is the one the test is about.
+# grl_add_compile_fail(<name> <source> EXPECT <regex> [LIBS <target>...])
+# The source must compile as it is and must fail to compile with -DGRL_SHOULD_FAIL (the Eigen
+# failtest pattern: the first run proves the file is otherwise valid). The failure must be
+# the one the test is about: the compiler's diagnostic must contain an error, the text
+# <regex> (the same for GCC and Clang) and the line of the source marked `// error here`
+# (the user's line, where a concept should report the misuse).
 function(grl_add_compile_fail name source)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "EXPECT" "LIBS" ${ARGN})
+  if(NOT ARG_EXPECT)
+    message(FATAL_ERROR "grl_add_compile_fail(${name}): EXPECT <regex> is required")
+  endif()
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/${source} text)
+  string(FIND "${text}" "// error here" marker)
+  if(marker EQUAL -1)
+    message(FATAL_ERROR "grl_add_compile_fail(${name}): ${source} has no line marked '// error here'")
+  endif()
+  string(SUBSTRING "${text}" 0 ${marker} before)
+  string(REGEX MATCHALL "\n" newlines "${before}")
+  list(LENGTH newlines line)
+  math(EXPR line "${line} + 1")
+  get_filename_component(file ${source} NAME)
+  string(REPLACE "." "\\." file_rx "${file}")
+  set(at "${file_rx}:${line}:[0-9]+:")
   foreach(variant ok fail)
     set(tgt compile_fail_${name}_${variant})
     add_executable(${tgt} EXCLUDE_FROM_ALL ${source})
@@ -44,7 +61,11 @@ function(grl_add_compile_fail name source)
     set_tests_properties(compile_fail:${name}:${variant} PROPERTIES
       LABELS compile_fail RESOURCE_LOCK grl_build_tree)
   endforeach()
-  set_tests_properties(compile_fail:${name}:fail PROPERTIES WILL_FAIL TRUE)
+  # The user's line before or after the message: GCC names it first ("required from here"),
+  # Clang after a header's static_assert ("requested here"). The exit status is then ignored,
+  # but a build that succeeds prints no error and cannot match.
+  set_tests_properties(compile_fail:${name}:fail PROPERTIES PASS_REGULAR_EXPRESSION
+    "${at}.*error:.*(${ARG_EXPECT});error:.*(${ARG_EXPECT}).*${at}")
 endfunction()
 
 add_subdirectory(package)

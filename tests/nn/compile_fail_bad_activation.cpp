@@ -4,7 +4,7 @@
 
 int main() {
 #ifdef GRL_SHOULD_FAIL
-  using L = grl::Layers<grl::Dense<32, float>>;
+  using L = grl::Layers<grl::Dense<32, float>>;  // error here
 #else
   using L = grl::Layers<grl::Dense<32, grl::Identity>>;
 #endif

@@ -4,7 +4,7 @@
 
 int main() {
 #ifdef GRL_SHOULD_FAIL
-  using L = grl::Layers<grl::GraphAttention<32, 4, float>>;
+  using L = grl::Layers<grl::GraphAttention<32, 4, float>>;  // error here
 #else
   using L = grl::Layers<grl::GraphAttention<32, 4, grl::Identity>>;
 #endif

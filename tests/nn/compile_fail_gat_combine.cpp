@@ -5,7 +5,7 @@
 
 int main() {
 #ifdef GRL_SHOULD_FAIL
-  using L = grl::Layers<grl::GraphAttention<32, 4, grl::ReLU, grl::WithBias>>;
+  using L = grl::Layers<grl::GraphAttention<32, 4, grl::ReLU, grl::WithBias>>;  // error here
 #else
   using L = grl::Layers<grl::GraphAttention<32, 4, grl::ReLU, grl::Mean, grl::WithBias>>;
 #endif

@@ -12,6 +12,6 @@ struct Gat : grl::ReferenceArchitecture {
 };
 
 int main() {
-  grl::GraphQNetwork<8, 4, 3, float, grl::PlainHead<3>, Gat> net(1, 0);
+  grl::GraphQNetwork<8, 4, 3, float, grl::PlainHead<3>, Gat> net(1, 0);  // error here
   return static_cast<int>(net.parameters().size() == 0);
 }

@@ -5,7 +5,7 @@ struct NotALayer {};
 
 int main() {
 #ifdef GRL_SHOULD_FAIL
-  using L = grl::Layers<grl::Dense<32>, NotALayer>;
+  using L = grl::Layers<grl::Dense<32>, NotALayer>;  // error here
 #else
   using L = grl::Layers<grl::Dense<32>, grl::Dense<4>>;
 #endif

@@ -4,7 +4,7 @@
 
 int main() {
 #ifdef GRL_SHOULD_FAIL
-  using L = grl::Layers<grl::GraphSage<32, grl::Concat>>;
+  using L = grl::Layers<grl::GraphSage<32, grl::Concat>>;  // error here
 #else
   using L = grl::Layers<grl::GraphSage<32, grl::Sum>>;
 #endif

@@ -8,6 +8,6 @@ int main() {
 #else
   using Bad = grl::Layers<grl::Dense<32>, grl::Dense<16>::from<32>>;
 #endif
-  grl::Network<8, Bad> net(1, 0);
+  grl::Network<8, Bad> net(1, 0);  // error here
   return static_cast<int>(net.parameters().size() == 0);
 }

@@ -7,7 +7,7 @@ struct NotAHead {
 
 int main() {
 #ifdef GRL_SHOULD_FAIL
-  using Net = grl::GraphQNetwork<40, 8, 3, float, NotAHead>;
+  using Net = grl::GraphQNetwork<40, 8, 3, float, NotAHead>;  // error here
 #else
   using Net = grl::GraphQNetwork<40, 8, 3, float, grl::DuelingHead<3>>;
 #endif

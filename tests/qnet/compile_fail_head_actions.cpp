@@ -3,7 +3,7 @@
 
 int main() {
 #ifdef GRL_SHOULD_FAIL
-  using Net = grl::GraphQNetwork<40, 8, 3, float, grl::PlainHead<4>>;
+  using Net = grl::GraphQNetwork<40, 8, 3, float, grl::PlainHead<4>>;  // error here
 #else
   using Net = grl::GraphQNetwork<40, 8, 3, float, grl::PlainHead<3>>;
 #endif

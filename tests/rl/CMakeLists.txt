@@ -7,4 +7,6 @@ grl_add_doctest(rl_episode_loop SOURCES test_episode_loop.cpp LABELS rl)
 grl_add_doctest(rl_agent_learning SOURCES test_agent_learning.cpp LABELS rl)
 # Its own binary: it replaces the global operator new to count allocations.
 grl_add_doctest(rl_agent_nomalloc SOURCES test_agent_nomalloc.cpp LABELS rl)
-grl_add_compile_fail(rl_agent_slot compile_fail_agent_slot.cpp)
+grl_add_compile_fail(rl_agent_slot compile_fail_agent_slot.cpp EXPECT "satisf(y|action of) [^A-Za-z]*TargetRule")
+grl_add_compile_fail(rl_agent_not_qnetwork compile_fail_agent_not_qnetwork.cpp EXPECT "satisf(y|action of) [^A-Za-z]*QNetwork")
+grl_add_compile_fail(rl_agent_bad_loss compile_fail_agent_bad_loss.cpp EXPECT "satisf(y|action of) [^A-Za-z]*LossPolicy")

@@ -3,7 +3,7 @@
 #include <grl/rl/agents.hpp>
 
 #ifdef GRL_SHOULD_FAIL
-using Chosen = grl::Agent<grl::GraphQNetwork<8, 8, 3>, grl::DuelingHead<3>>;
+using Chosen = grl::Agent<grl::GraphQNetwork<8, 8, 3>, grl::DuelingHead<3>>;  // error here
 #else
 using Chosen = grl::Agent<grl::GraphQNetwork<8, 8, 3, float, grl::DuelingHead<3>>, grl::DoubleTarget>;
 #endif

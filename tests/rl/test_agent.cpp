@@ -382,3 +382,27 @@ TEST_CASE("target sync: soft θ' ← τθ + (1−τ)θ' every M steps, a copy fo
   copy_agent.sync_target();
   CHECK(std::equal(o.begin(), o.end(), t.begin()));
 }
+
+namespace {
+struct CsrArchitecture : grl::ReferenceArchitecture {
+  using graph_conv = grl::GraphConv<32, grl::ReLU, grl::NoBias, grl::SparseAggregation>;
+};
+using CsrD3QN = grl::Agent<grl::GraphQNetwork<N, 8, 3, float, grl::DuelingHead<3>, CsrArchitecture>, grl::DoubleTarget>;
+}  // namespace
+
+TEST_CASE("an agent whose graph convolution reads CSR batches acts and learns as the dense one") {
+  const grl::AgentParameters p = fast_parameters(4);
+  SmallD3QN dense(p);
+  CsrD3QN sparse(p);  // same seed: same initial weights
+  Env env;
+  for (std::uint64_t e = 1; e <= 3; ++e) {
+    const auto& s = env.reset(e);
+    const auto& qd = dense.q_values(s);
+    const auto& qs = sparse.q_values(s);
+    for (Eigen::Index r = 0; r < qd.rows(); ++r)
+      for (Eigen::Index a = 0; a < 3; ++a) CHECK(qs(r, a) == doctest::Approx(qd(r, a)).epsilon(1e-5));
+  }
+  for (std::uint64_t e = 1; sparse.updates() < 50; ++e) run_episode(sparse, env, e, true);
+  const auto params = sparse.network().parameters();
+  CHECK(std::all_of(params.begin(), params.end(), [](float x) { return std::isfinite(x); }));
+}

@@ -23,6 +23,13 @@ struct Layers {
 
 namespace detail {
 
+/// The width rule of composition, the one place it is written: a spec accepts input width
+/// `in` when it pins none (deduced_width) or pins exactly `in`.
+template <class Spec>
+constexpr bool accepts_width(int in) {
+  return Spec::input_width == deduced_width || Spec::input_width == in;
+}
+
 template <int In, class Scalar, class Cap, class... Specs>
 struct bind_layers {
   using type = std::tuple<>;
@@ -31,7 +38,7 @@ struct bind_layers {
 
 template <int In, class Scalar, class Cap, class Spec, class... Rest>
 struct bind_layers<In, Scalar, Cap, Spec, Rest...> {
-  static_assert(Spec::input_width == deduced_width || Spec::input_width == In,
+  static_assert(accepts_width<Spec>(In),
                 "layer composition: a layer's pinned input width differs from the previous "
                 "layer's output width");
   using layer = typename Spec::template bind<In, Scalar, Cap>;
@@ -67,21 +74,44 @@ namespace detail {
 template <class... Specs>
 constexpr bool widths_chain_from(int in) {
   bool ok = true;
-  ((ok = ok && (Specs::input_width == deduced_width || Specs::input_width == in),
-    in = Specs::output_width),
-   ...);
+  ((ok = ok && accepts_width<Specs>(in), in = Specs::output_width), ...);
   return ok;
 }
 template <int In, class List>
 struct widths_chain : std::false_type {};
 template <int In, class... Specs>
 struct widths_chain<In, Layers<Specs...>> : std::bool_constant<widths_chain_from<Specs...>(In)> {};
+
+/// The output width of a list's layers chained from In (each spec states its output width).
+template <int In, class List>
+struct chain_width;
+template <int In, class... Specs>
+struct chain_width<In, Layers<Specs...>> {
+  static constexpr int value = [] {
+    int w = In;
+    ((w = Specs::output_width), ...);
+    return w;
+  }();
+};
 }  // namespace detail
 
 /// Layers whose pinned input widths (Dense<16>::from<64>) each equal the output width of the
 /// layer before (the first: In).
 template <class List, int In>
 concept ChainsFrom = LayerList<List> && detail::widths_chain<In, List>::value;
+
+namespace detail {
+template <class Spec>
+inline constexpr bool is_graph_spec = is_graph_layer<typename Spec::template bind<1, float, ForwardOnly>>;
+template <class List>
+struct contains_graph_layer : std::false_type {};
+template <class... Specs>
+struct contains_graph_layer<Layers<Specs...>> : std::bool_constant<(is_graph_spec<Specs> || ...)> {};
+}  // namespace detail
+
+/// Layers that each work on one node at a time (no graph layer among them).
+template <class List>
+concept PerNodeLayers = LayerList<List> && !detail::contains_graph_layer<List>::value;
 
 template <int In, class Scalar, Capability Cap, LayerList List>
 class Chain;

@@ -49,6 +49,10 @@ concept QNetwork =
       typename T::q_matrix;
       typename T::inference_type;
     } && std::constructible_from<T, int, std::uint64_t> &&
+    // The network builds its batches: only it knows which form of Â (dense, CSR) it reads.
+    requires(int max_graphs) {
+      { T::make_batch(max_graphs) } -> std::same_as<typename T::batch_type>;
+    } &&
     std::constructible_from<typename T::inference_type, const T&> &&
     requires(T& net, const T& cnet, typename T::inference_type& target,
              const typename T::batch_type& batch, const typename T::q_matrix& dq) {
@@ -100,9 +104,9 @@ class Agent {
         exploration_(p),
         replay_(p.replay_capacity),
         rng_(p.seed ^ 0x5eed0f0a9e7u),
-        act_batch_(1),
-        batch_s_(static_cast<int>(p.batch_size)),
-        batch_next_(static_cast<int>(p.batch_size)),
+        act_batch_(Network::make_batch(1)),
+        batch_s_(Network::make_batch(static_cast<int>(p.batch_size))),
+        batch_next_(Network::make_batch(static_cast<int>(p.batch_size))),
         sample_(static_cast<int>(p.batch_size)),
         dq_(q_matrix::Zero(static_cast<Eigen::Index>(p.batch_size) * num_nodes, num_actions)) {
     const auto rows = static_cast<std::size_t>(p.batch_size) * num_nodes;

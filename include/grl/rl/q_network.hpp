@@ -54,6 +54,25 @@ concept QNetworkArchitecture = requires {
 } && LayerList<typename T::encoder> && LayerSpec<typename T::graph_conv> &&
     LayerList<typename T::graph_fc> && LayerList<typename T::policy>;
 
+namespace detail {
+template <class Arch, int F>
+inline constexpr int encoder_width = chain_width<F, typename Arch::encoder>::value;
+template <class Arch>
+inline constexpr int graph_block_width = chain_width<Arch::graph_conv::output_width, typename Arch::graph_fc>::value;
+}  // namespace detail
+
+/// An architecture whose blocks fit together on F input features: the encoder chains from F,
+/// the graph conv from the encoder's output, the graph FC from the graph conv's, the policy
+/// from [graph block, encoder]; and after the graph conv every layer works per node (rows are
+/// independent from there, which is what lets the network compute agent rows only).
+template <class Arch, int F>
+concept ArchitectureFor =
+    QNetworkArchitecture<Arch> && ChainsFrom<typename Arch::encoder, F> &&
+    (detail::accepts_width<typename Arch::graph_conv>(detail::encoder_width<Arch, F>)) &&
+    ChainsFrom<typename Arch::graph_fc, Arch::graph_conv::output_width> &&
+    ChainsFrom<typename Arch::policy, detail::graph_block_width<Arch> + detail::encoder_width<Arch, F>> &&
+    PerNodeLayers<typename Arch::graph_fc> && PerNodeLayers<typename Arch::policy>;
+
 /// Q-network over GraphBatch<N, F, Scalar>, A actions per node.
 ///
 /// Parameters are one flat vector in the order encoder, graph conv, graph FC, policy, head
@@ -66,20 +85,14 @@ concept QNetworkArchitecture = requires {
 /// @tparam Cap   Trainable (gradients, backward) or ForwardOnly (see inference_type)
 template <int N, int F, int A, class Scalar = float, QHead Head = PlainHead<A>,
           QNetworkArchitecture Arch = ReferenceArchitecture, Capability Cap = Trainable>
+  requires(A >= 2) && (Head::num_actions == A) && ArchitectureFor<Arch, F> && (!detail::is_graph_spec<Head>)
 class GraphQNetwork : public ParameterStore<Scalar, Cap> {
   using store = ParameterStore<Scalar, Cap>;
   using store::grads_;
   using store::params_;
-  static_assert(A >= 2, "GraphQNetwork: A (actions per node) must be at least 2");
-  static_assert(Head::num_actions == A,
-                "GraphQNetwork: the head's number of actions differs from A");
 
   using encoder_chain = Chain<F, Scalar, Cap, typename Arch::encoder>;
   static constexpr int encoder_width = encoder_chain::output_width;
-  static_assert(Arch::graph_conv::input_width == deduced_width ||
-                    Arch::graph_conv::input_width == encoder_width,
-                "GraphQNetwork: the graph conv's pinned input width differs from the encoder's "
-                "output width");
   using graph_conv_layer = typename Arch::graph_conv::template bind<encoder_width, Scalar, Cap>;
   using graph_fc_chain = Chain<graph_conv_layer::output_width, Scalar, Cap, typename Arch::graph_fc>;
   static constexpr int graph_width = graph_fc_chain::output_width;
@@ -87,14 +100,7 @@ class GraphQNetwork : public ParameterStore<Scalar, Cap> {
   using policy_chain = Chain<concat_width, Scalar, Cap, typename Arch::policy>;
   static constexpr int policy_width = policy_chain::output_width;
   using head_layer = typename Head::template bind<policy_width, Scalar, Cap>;
-  static_assert(head_layer::output_width == A, "GraphQNetwork: the bound head does not output A values");
   static constexpr int graph_conv_width = graph_conv_layer::output_width;
-  // After the graph convolution rows are independent, so only agent rows (mask 1) are
-  // computed from there on: other rows' Q is 0 and their gradient is 0 by definition.
-  static_assert(!graph_fc_chain::has_graph_layers && !policy_chain::has_graph_layers &&
-                    !detail::is_graph_layer<head_layer>,
-                "GraphQNetwork: graph_fc, policy and head must be per-node layers (put graph "
-                "layers in graph_conv)");
 
   static constexpr std::size_t off_graph_conv = encoder_chain::parameter_count;
   static constexpr std::size_t off_graph_fc = off_graph_conv + graph_conv_layer::parameter_count;
