@@ -6,14 +6,21 @@ this one list, so a new agent, baseline or ablation is added here and nowhere el
     python3 scripts/grid.py              the default grid, one entry per line (for shell loops)
     python3 scripts/grid.py --all        every known entry, one per line
     python3 scripts/grid.py --args ENTRY the grl-train arguments of ENTRY, on one line
+    python3 scripts/grid.py --command ENTRY SEED OUT [EXTRA]
+                                         the grl-train arguments of the run in OUT, shell-quoted
+                                         on one line: a resume when OUT holds a checkpoint,
+                                         else a fresh run; EXTRA: more options, one string in
+                                         shell syntax (quotes allowed)
 
 A grid entry is also the name of its run directory (SWEEP/<entry>/seed<N>/). It is either an
 algorithm name (`--algo NAME`) or `<agent>_<variant>` for an ablation of an agent, e.g.
 `d3qn_self_loops` = `--algo d3qn --set architecture=self_loops` (the graph-blind ablation: the
 GCN sees only self-loops). The seed, the preset and the output directory are not part of an
-entry: the caller adds them.
+entry: the caller adds them (run_args puts the pieces together, the same way for every
+runner).
 """
 
+import os
 import shlex
 import sys
 
@@ -45,6 +52,13 @@ DEFAULT = AGENTS + BASELINES
 
 # Every entry, in the order tables and legends list them: agents, their ablations, baselines.
 ENTRIES = AGENTS + tuple(f"{a}_{v}" for v in ABLATIONS for a in AGENTS) + BASELINES
+
+# grl-train's checkpoint name inside its --out.
+CHECKPOINT = "checkpoint.grl"
+
+# Options that define a run's configuration: grl-train refuses them with --resume (the
+# checkpointed run keeps its own config.json), so a resumed run's command line leaves them out.
+RUN_KEYS = ("--config", "--preset", "--algo", "--seed", "--set")
 
 _AGENT_LABELS = {"dqn": "DQN", "double_dqn": "Double DQN", "dueling_dqn": "Dueling DQN",
                  "d3qn": "D3QN"}
@@ -97,6 +111,37 @@ def train_args(entry):
     return args
 
 
+def without_run_keys(extra):
+    """`extra` without the RUN_KEYS options and their values (`--set k=v` and `--set=k=v`)."""
+    kept, skip = [], False
+    for a in extra:
+        if skip:
+            skip = False
+            continue
+        if a in RUN_KEYS:
+            skip = True  # the next argument is its value
+            continue
+        if a.split("=", 1)[0] in RUN_KEYS:
+            continue  # the value is in the same argument
+        kept.append(a)
+    return kept
+
+
+def run_args(entry, seed, out, extra=(), preset=None):
+    """grl-train's arguments (after the executable) for the run of `entry` with `seed` in `out`.
+    When `out` holds a checkpoint the run resumes from it with `extra` less its RUN_KEYS; else
+    it starts afresh (--force) with the entry's arguments, the seed, `--preset preset` when
+    given, and `extra` as it is."""
+    base = ["--quiet", "--out", out]
+    checkpoint = os.path.join(out, CHECKPOINT)
+    if os.path.exists(checkpoint):
+        return base + ["--resume", checkpoint] + without_run_keys(extra)
+    fresh = base + train_args(entry) + ["--seed", str(seed), "--force"]
+    if preset:
+        fresh += ["--preset", preset]
+    return fresh + list(extra)
+
+
 def label(entry):
     a, variant = parse(entry)
     base = _AGENT_LABELS.get(a) or _BASELINE_LABELS[a]
@@ -130,7 +175,24 @@ def main(argv):
             print(f"grid: --args: {e}", file=sys.stderr)
             return 2
         return 0
-    print("usage: grid.py [--all | --args ENTRY]", file=sys.stderr)
+    if len(argv) in (4, 5) and argv[0] == "--command":
+        entry, seed, out = argv[1:4]
+        try:
+            parse(entry)
+            if not (seed.isascii() and seed.isdigit()):
+                raise ValueError(f"seed '{seed}': expected a non-negative integer")
+        except ValueError as e:  # UnknownEntry or a bad seed
+            print(f"grid: --command: {e}", file=sys.stderr)
+            return 2
+        try:
+            extra = shlex.split(argv[4]) if len(argv) == 5 else []
+        except ValueError as e:  # unbalanced quotes
+            print(f"grid: --command: EXTRA {argv[4]!r}: {e}", file=sys.stderr)
+            return 2
+        print(shlex.join(run_args(entry, int(seed), out, extra)))
+        return 0
+    print("usage: grid.py [--all | --args ENTRY | --command ENTRY SEED OUT [EXTRA]]",
+          file=sys.stderr)
     print(f"grid: unexpected arguments: {' '.join(argv)}", file=sys.stderr)
     return 2
 

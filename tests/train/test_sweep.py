@@ -3,16 +3,18 @@
 
     test_sweep.py SCRIPTS/sweep WORK_DIR
 
-Checks: the default grid (4 agents and 4 baselines x 3 seeds = 24 runs) and its directories;
-skipping completed runs, resuming checkpointed ones, a failing run making the sweep fail and
-a second call finishing the rest; an ablation entry's grl-train arguments; --preset on fresh
-runs only; --config/--preset/--algo/--seed/--set and their values dropped on resume; bad
-arguments rejected with exit 2 and a message naming them; scripts/slurm-sweep.sh taking its
-default grid and an entry's arguments from grid.py. Everything happens in a fresh directory
-under WORK_DIR, removed at the end.
+Checks: grid.py --command (a fresh run's and a resumed run's arguments); the default grid (4
+agents and 4 baselines x 3 seeds = 24 runs) and its directories; skipping completed runs,
+resuming checkpointed ones, a failing run making the sweep fail and a second call finishing
+the rest; an ablation entry's grl-train arguments; --preset on fresh runs only;
+--config/--preset/--algo/--seed/--set and their values dropped on resume; bad arguments
+rejected with exit 2 and a message naming them; scripts/slurm-sweep.sh taking its default
+grid and an entry's arguments from grid.py. Everything happens in a fresh directory under
+WORK_DIR, removed at the end.
 """
 
 import os
+import shlex
 import shutil
 import stat
 import subprocess
@@ -61,6 +63,30 @@ def check_grid_cli(grid_py):
         assert r.returncode == 2 and bad[1] in r.stderr and not r.stdout, (bad, r)
     r = run([sys.executable, grid_py, "--bogus"])
     assert r.returncode == 2 and "--bogus" in r.stderr, r
+    for bad, named in ((["bogus", "1", "out"], "bogus"), (["dqn", "x", "out"], "x"),
+                       (["dqn", "1", "out", "--set 'a=b"], "--set 'a=b")):
+        r = run([sys.executable, grid_py, "--command", *bad])
+        assert r.returncode == 2 and named in r.stderr and not r.stdout, (bad, r)
+
+
+def check_grid_command(grid_py, work):
+    """--command: a fresh run with EXTRA split as the shell would; a resume without run keys."""
+    out = os.path.join(work, "run dir")  # a space survives the quoting
+    extra = "--set 'scenario.hv_inflow=0.2' --set=\"agent.note=a b\" --episodes 2"
+    r = run([sys.executable, grid_py, "--command", "d3qn_self_loops", "4", out, extra])
+    assert r.returncode == 0, r
+    assert shlex.split(r.stdout) == [
+        "--quiet", "--out", out, "--algo", "d3qn", "--set", "architecture=self_loops",
+        "--seed", "4", "--force", "--set", "scenario.hv_inflow=0.2", "--set=agent.note=a b",
+        "--episodes", "2"], r.stdout
+    os.makedirs(out)
+    open(os.path.join(out, "checkpoint.grl"), "w").close()
+    r = run([sys.executable, grid_py, "--command", "d3qn_self_loops", "4", out,
+             extra + " --config c.json --preset tuned --algo dqn --seed 5 --threads 1"])
+    assert r.returncode == 0, r
+    assert shlex.split(r.stdout) == [
+        "--quiet", "--out", out, "--resume", os.path.join(out, "checkpoint.grl"),
+        "--episodes", "2", "--threads", "1"], r.stdout
 
 
 def check_default_grid(script, fake, sweep):
@@ -200,6 +226,8 @@ def main():
             f.write(FAKE)
         os.chmod(fake, os.stat(fake).st_mode | stat.S_IEXEC)
         check_grid_cli(os.path.join(os.path.dirname(script), "grid.py"))
+        check_grid_command(os.path.join(os.path.dirname(script), "grid.py"),
+                           os.path.join(tmp, "command"))
         check_default_grid(script, fake, os.path.join(tmp, "default"))
         check_ablation_preset_and_resume(script, fake, os.path.join(tmp, "ablation"))
         check_bad_arguments(script, fake, os.path.join(tmp, "bad"))
