@@ -1,62 +1,203 @@
 #!/usr/bin/env bash
-# The sweep grid on a Slurm cluster: one array task per seed, the same grl-train command line
-# as scripts/sweep. libsumo runs one simulation per process and grl-train uses one core, so
-# each task asks for one CPU.
+# The sweep grid on a Slurm cluster: one array task per seed, each running the grid's entries
+# one after another with the same grl-train command lines as scripts/sweep (both take them
+# from scripts/grid.py). libsumo runs one simulation per process and grl-train uses one core,
+# so each task asks for one CPU.
 #
-# Submit (from the repository, grl-train on PATH or GRL_TRAIN set):
+# Submit from the repository (the job's working directory is the submit directory; the
+# settings below travel in the environment, which sbatch exports by default):
 #   sbatch --array=1-3 scripts/slurm-sweep.sh                # the default grid per seed
 #   for a in $(python3 scripts/grid.py); do                  # or one job per grid entry
-#     sbatch --array=1-3 --export=ALL,ALGOS=$a scripts/slurm-sweep.sh
+#     ALGOS=$a sbatch --array=1-3 scripts/slurm-sweep.sh
 #   done
-# Environment: SWEEP (output directory, default sweep), ALGOS (space-separated grid entries,
-# default `python3 scripts/grid.py`: the four agents and the four baselines; ablations such
-# as d3qn_self_loops on request), GRL_TRAIN (the executable, default grl-train), EXTRA (more
-# grl-train options), GRID (scripts/grid.py, default under $SLURM_SUBMIT_DIR: sbatch runs a
-# copy of this script, so its own path does not lead back to the repository).
-# A task that finds `done` in a run directory skips it and resumes one with a checkpoint, so
-# resubmitting the same array completes an interrupted sweep. Then: scripts/report "$SWEEP".
+#   SWEEP=runs/tuned EXTRA='--preset tuned --set "scenario.hv_inflow=0.2"' \
+#     sbatch --array=1-5 scripts/slurm-sweep.sh
+# Outputs: SWEEP (default sweep/) and slurm-grl-<job>_<task>.out in the submit directory;
+# .gitignore ignores both in the repository's root.
+#
+# Environment:
+#   SWEEP      output directory, default sweep; run directories are SWEEP/<entry>/seed<N>/
+#   ALGOS      grid entries, space-separated; default `python3 scripts/grid.py`: the four
+#              agents and every baseline (ablations such as d3qn_self_loops on request)
+#   EXTRA      more grl-train options, one string in shell syntax: quotes group words
+#              (split by Python's shlex, never evaluated)
+#   GRL_TRAIN  the grl-train executable; default grl-train on PATH, else
+#              build/default/examples/grl-train under the submit directory (scripts/sweep's
+#              order). A wrapper must `exec` grl-train, so that signals reach it.
+#   GRID       scripts/grid.py, default under $SLURM_SUBMIT_DIR (sbatch runs a copy of this
+#              script, so its own path does not lead back to the repository)
+# sbatch --export=NONE hands the job none of these, and the defaults would start the whole
+# grid at full length unasked: the task refuses (exit 2). Submit with sbatch's default
+# --export=ALL, or name the settings: --export=ALL,SWEEP=... (sbatch splits --export at
+# commas, so an EXTRA with a comma goes in the environment instead).
+#
+# Before the first run the task checks its setup and stops with one message and exit 2 when
+# grl-train, grid.py or python3 is missing, an entry is unknown or EXTRA does not parse.
+#
+# Runs: a run directory holding `done` is skipped; one with checkpoint.grl is resumed from it,
+# and then EXTRA loses --config, --preset, --algo, --seed and --set with their values
+# (grl-train refuses them with --resume: the run keeps its config.json); any other run starts
+# afresh with all of EXTRA. Resubmitting the same array therefore completes an interrupted
+# sweep; then: scripts/report "$SWEEP". A run directory is locked while a task runs it
+# (flock on SWEEP/<entry>/seed<N>/.lock, which works on local disks and NFSv4); a second task
+# on the same directory, e.g. from a second submission, leaves it to the first and says so.
+# log.txt holds the latest attempt (its command line first); the attempt before it is kept as
+# log.previous.txt.
+#
+# Signals: grl-train finishes its episode, writes a checkpoint and exits on SIGTERM or SIGINT
+# (exit 128 + signal); a second signal of the same kind ends it at once. scancel and the time
+# limit send SIGTERM to every process of the job, this shell and grl-train alike, then
+# SIGKILL after KillWait (30 s by default; an episode takes well under a second here). So
+# grl-train runs in the background; this shell traps TERM, INT and USR1, sends grl-train once
+# the other one of TERM and INT than it got itself (INT for USR1) so that grl-train never gets
+# the same signal twice, waits for it to exit, starts no further run, and exits 128 + the
+# signal's number: the task shows as failed, and a resubmission resumes from the checkpoint.
+# --signal=B:USR1@120 asks Slurm for USR1 to this shell alone (B:, since USR1 would kill
+# grl-train) about two minutes before the time limit (Slurm may send it up to a minute
+# early): grl-train checkpoints before the limit's SIGTERM. This holds for every process
+# tracking: with proctrack/cgroup Slurm kills what is left when this shell exits, with
+# proctrack/linuxproc grl-train would otherwise outlive its job. A run stopped by --stop-after
+# in EXTRA leaves a checkpoint and counts as a success.
+#
+# Requests, sized from runs measured with /usr/bin/time -v on a 2-core AMD EPYC (Debian 12,
+# other builds loading both cores): a paper-preset d3qn run took 26 s wall and 358 MiB maximum
+# RSS, reference_code 45 s and 497 MiB, tuned 41 s and 361 MiB, the rule baseline 17 s and
+# 76 MiB. A task runs its 8 default entries in sequence: about 3 min (paper) to 6 min
+# (reference_code) on that machine; the 30 min limit leaves a factor of 5 for a slower node,
+# 1G twice the largest RSS. More entries in ALGOS or longer runs in EXTRA: raise --time.
+#
+# Exit status: 0 every run complete (or stopped by --stop-after with a checkpoint); 1 a run
+# failed or was left to another task; 2 a bad setup, nothing run; 128 + N stopped by signal N.
 #
 #SBATCH --job-name=grl-sweep
 #SBATCH --array=1-3
 #SBATCH --cpus-per-task=1
-#SBATCH --mem=4G
-#SBATCH --time=04:00:00
+#SBATCH --mem=1G
+#SBATCH --time=00:30:00
+#SBATCH --signal=B:USR1@120
 #SBATCH --output=slurm-grl-%A_%a.out
 set -euo pipefail
 
-: "${SLURM_ARRAY_TASK_ID:?run this through sbatch --array (the task id is the seed)}"
-SWEEP=${SWEEP:-sweep}
-GRID=${GRID:-${SLURM_SUBMIT_DIR:-$PWD}/scripts/grid.py}
-if [ ! -f "$GRID" ]; then
-  echo "slurm-sweep: $GRID not found; submit from the repository or set GRID" >&2
+me=slurm-sweep
+fail() {
+  echo "$me: $*" >&2
   exit 2
+}
+
+[ -n "${SLURM_ARRAY_TASK_ID:-}" ] ||
+  fail "SLURM_ARRAY_TASK_ID is not set: submit with sbatch --array (the task id is the seed)"
+if [ "${SLURM_EXPORT_ENV:-}" = NONE ]; then
+  fail "submitted with --export=NONE: SWEEP, ALGOS, EXTRA and GRL_TRAIN cannot reach the job," \
+    "and the defaults would run the whole grid at full length; submit with sbatch's default" \
+    "--export=ALL (e.g. SWEEP=dir sbatch ...) or name the settings: --export=ALL,SWEEP=dir"
 fi
-ALGOS=${ALGOS:-$(python3 "$GRID")}
-# Every entry is checked before the first run starts (grid.py names a bad one, exit 2).
-for algo in $ALGOS; do python3 "$GRID" --args "$algo" >/dev/null || exit 2; done
-GRL_TRAIN=${GRL_TRAIN:-grl-train}
 seed=$SLURM_ARRAY_TASK_ID
+submit=${SLURM_SUBMIT_DIR:-$PWD}
+SWEEP=${SWEEP:-sweep}
+EXTRA=${EXTRA:-}
+GRID=${GRID:-$submit/scripts/grid.py}
+[ -f "$GRID" ] || fail "$GRID not found; submit from the repository or set GRID"
+command -v python3 >/dev/null || fail "python3 not found on PATH (scripts/grid.py needs it)"
+for tool in flock env; do command -v "$tool" >/dev/null || fail "$tool not found on PATH"; done
+
+if [ -n "${GRL_TRAIN:-}" ]; then
+  exe=$(command -v -- "$GRL_TRAIN") || fail "grl-train not found: GRL_TRAIN=$GRL_TRAIN is no executable"
+elif ! exe=$(command -v grl-train); then
+  exe=$submit/build/default/examples/grl-train
+  if [ ! -f "$exe" ] || [ ! -x "$exe" ]; then
+    fail "grl-train not found on PATH nor as $exe; build it" \
+      "(cmake --build --preset default --target grl-train) or set GRL_TRAIN"
+  fi
+fi
+
+ALGOS=${ALGOS:-$(python3 "$GRID")} || fail "$GRID failed to list the grid"
+read -r -d '' -a algos <<<"$ALGOS" || true
+[ ${#algos[@]} -gt 0 ] || fail "ALGOS is empty"
+# Every entry, the seed and EXTRA are checked before the first run starts (grid.py names
+# what is wrong).
+for algo in "${algos[@]}"; do
+  python3 "$GRID" --command "$algo" "$seed" "$SWEEP/$algo/seed$seed" "$EXTRA" >/dev/null ||
+    exit 2
+done
+
+# The first signal this shell got (TERM, INT or USR1), and the one grl-train was sent.
+caught="" forwarded="" child=""
+forward() {
+  [ -n "$child" ] && [ -z "$forwarded" ] || return 0
+  forwarded=INT
+  [ "$caught" != INT ] || forwarded=TERM
+  echo "$me: SIG$caught: sending SIG$forwarded to grl-train (pid $child), waiting for its checkpoint" >&2
+  kill -s "$forwarded" "$child" 2>/dev/null || true
+}
+# shellcheck disable=SC2317  # called by the traps below
+on_signal() {
+  [ -n "$caught" ] || caught=$1
+  forward
+}
+for sig in TERM INT USR1; do
+  # shellcheck disable=SC2064  # the signal's name is fixed now, on purpose
+  trap "on_signal $sig" "$sig"
+done
 
 status=0
-for algo in $ALGOS; do
-  out="$SWEEP/$algo/seed$seed"
+for algo in "${algos[@]}"; do
+  [ -z "$caught" ] || break
+  out=$SWEEP/$algo/seed$seed
   if [ -e "$out/done" ]; then
-    echo "slurm-sweep: $algo seed $seed already complete"
+    echo "$me: $algo seed $seed: already complete"
     continue
   fi
   mkdir -p "$out"
-  if [ -e "$out/checkpoint.grl" ]; then
-    cmd=("$GRL_TRAIN" --quiet --out "$out" --resume "$out/checkpoint.grl")
-  else
-    read -r -a entry_args <<<"$(python3 "$GRID" --args "$algo")"  # e.g. --algo d3qn
-    cmd=("$GRL_TRAIN" --quiet --out "$out" "${entry_args[@]}" --seed "$seed" --force)
-  fi
-  # shellcheck disable=SC2206  # EXTRA is a list of options on purpose
-  cmd+=(${EXTRA:-})
-  echo "slurm-sweep: ${cmd[*]}"
-  if ! "${cmd[@]}" >>"$out/log.txt" 2>&1; then
-    echo "slurm-sweep: $algo seed $seed FAILED, see $out/log.txt" >&2
+  exec {lock}>"$out/.lock"
+  if ! flock -n "$lock"; then
+    echo "$me: $algo seed $seed: $out is being run by another task (its lock $out/.lock is" \
+      "held); left to it" >&2
+    exec {lock}>&-
     status=1
+    continue
+  fi
+  if [ -e "$out/done" ]; then  # completed by another task since the first look
+    echo "$me: $algo seed $seed: already complete"
+    exec {lock}>&-
+    continue
+  fi
+  line=$(python3 "$GRID" --command "$algo" "$seed" "$out" "$EXTRA") || exit 2
+  [ -z "$caught" ] || break
+  eval "args=($line)"  # shell-quoted by grid.py (shlex.join)
+  cmd=("$exe" "${args[@]}")
+  [ ! -e "$out/log.txt" ] || mv -f "$out/log.txt" "$out/log.previous.txt"
+  printf -v shown '%q ' "${cmd[@]}"
+  echo "\$ ${shown% }" >"$out/log.txt"
+  echo "$me: $algo seed $seed: ${shown% }"
+  start=$SECONDS
+  # In the background so that this shell can take signals meanwhile; the lock's descriptor
+  # goes with it, so the directory stays locked as long as grl-train runs. env gives back
+  # SIGINT, which bash ignores in background commands.
+  env --default-signal=INT "${cmd[@]}" >>"$out/log.txt" 2>&1 &
+  child=$!
+  [ -z "$caught" ] || forward  # a signal between the start and `child=`
+  # wait returns early when a trapped signal arrives; the last wait gives grl-train's status.
+  while kill -0 "$child" 2>/dev/null; do wait "$child" || true; done
+  rc=0
+  wait "$child" || rc=$?
+  child="" forwarded=""
+  exec {lock}>&-
+  echo "# exit $rc after $((SECONDS - start)) s" >>"$out/log.txt"
+  if [ "$rc" -eq 0 ] && [ -e "$out/done" ]; then
+    echo "$me: $algo seed $seed: ok in $((SECONDS - start)) s"
+  elif [ -n "$caught" ]; then
+    echo "$me: $algo seed $seed: stopped by SIG$caught (grl-train exit $rc);" \
+      "resubmit to resume from $out/checkpoint.grl" >&2
+  elif [ "$rc" -ne 0 ]; then
+    echo "$me: $algo seed $seed: FAILED (exit $rc, see $out/log.txt)" >&2
+    status=1
+  else
+    echo "$me: $algo seed $seed: stopped with a checkpoint after $((SECONDS - start)) s" \
+      "(--stop-after); resubmit to resume"
   fi
 done
+if [ -n "$caught" ]; then
+  code=$(kill -l "$caught")
+  exit $((128 + code))
+fi
 exit $status

@@ -18,6 +18,13 @@ add_test(NAME train:sweep_script
           ${PROJECT_SOURCE_DIR}/scripts/sweep)
 set_tests_properties(train:sweep_script PROPERTIES LABELS train)
 
+# scripts/slurm-sweep.sh as one array task, without Slurm, with a stand-in grl-train (the
+# grid, resume, EXTRA's quoting, a missing grl-train, the lock, forwarded signals).
+add_test(NAME train:slurm_sweep_script
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm_sweep.py
+          ${PROJECT_SOURCE_DIR}/scripts/slurm-sweep.sh)
+set_tests_properties(train:slurm_sweep_script PROPERTIES LABELS train)
+
 # The program itself (built only with SUMO, CLI11 and nlohmann-json; see examples/).
 grl_train_missing(_grl_train_missing)
 if(NOT _grl_train_missing)

@@ -8,18 +8,17 @@ agents and 4 baselines x 3 seeds = 24 runs) and its directories; skipping comple
 resuming checkpointed ones, a failing run making the sweep fail and a second call finishing
 the rest; an ablation entry's grl-train arguments; --preset on fresh runs only;
 --config/--preset/--algo/--seed/--set and their values dropped on resume; bad arguments
-rejected with exit 2 and a message naming them; scripts/slurm-sweep.sh taking its default
-grid and an entry's arguments from grid.py. Everything happens in a fresh directory under
-WORK_DIR, removed at the end.
+rejected with exit 2 and a message naming them. Everything happens in a fresh directory under
+WORK_DIR, removed at the end. (scripts/slurm-sweep.sh: test_slurm_sweep.py.)
 """
 
 import os
 import shlex
-import shutil
-import stat
 import subprocess
 import sys
-import tempfile
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "support"))
+from stand_in import scratch  # noqa: E402  (tests/support/stand_in.py)
 
 FAKE = """#!/bin/sh
 # Stand-in grl-train: records its arguments, then behaves as the run's seed asks.
@@ -183,58 +182,15 @@ def check_bad_arguments(script, fake, sweep):
     assert not os.path.exists(sweep)  # nothing was started
 
 
-def check_slurm(slurm, fake, sweep):
-    """One array task (seed 2) of scripts/slurm-sweep.sh, run directly with bash."""
-    repo = os.path.dirname(os.path.dirname(slurm))
-    clean = {k: v for k, v in os.environ.items()
-             if not k.startswith("SLURM_") and k not in ("ALGOS", "EXTRA", "GRID", "SWEEP")}
-    env = dict(clean, SLURM_ARRAY_TASK_ID="2", SLURM_SUBMIT_DIR=repo, SWEEP=sweep,
-               GRL_TRAIN=fake)
-    r = run(["bash", slurm], env=env)
-    assert r.returncode == 0, r
-    assert sorted(os.listdir(sweep)) == sorted(DEFAULT_GRID), os.listdir(sweep)
-    for entry in DEFAULT_GRID:
-        args = recorded_args(sweep, entry, 2)
-        assert args == ["--quiet", "--out", os.path.join(sweep, entry, "seed2"), "--algo",
-                        entry, "--seed", "2", "--force"], args
-    r = run(["bash", slurm], env=dict(env, ALGOS="d3qn_self_loops", EXTRA="--episodes 2"))
-    assert r.returncode == 0, r
-    args = recorded_args(sweep, "d3qn_self_loops", 2)
-    assert args == ["--quiet", "--out", os.path.join(sweep, "d3qn_self_loops", "seed2"),
-                    "--algo", "d3qn", "--set", "architecture=self_loops", "--seed", "2",
-                    "--force", "--episodes", "2"], args
-    # A bad entry stops the task before any run, naming the entry.
-    r = run(["bash", slurm], env=dict(env, ALGOS="dqn bogus_entry", SWEEP=sweep + "-bad"))
-    assert r.returncode == 2 and "bogus_entry" in r.stderr, r
-    assert not os.path.exists(sweep + "-bad")
-    # Submitted from outside the repository without GRID: grid.py is not found.
-    elsewhere = os.path.dirname(sweep)
-    r = run(["bash", slurm], env=dict(env, SLURM_SUBMIT_DIR=elsewhere, SWEEP=sweep + "-bad"))
-    assert r.returncode == 2 and "grid.py not found" in r.stderr, r
-    assert not os.path.exists(sweep + "-bad")
-
-
 def main():
-    # A directory of this process's own (under TMPDIR unless one is given), removed at the end.
     script = sys.argv[1]
-    work = sys.argv[2] if len(sys.argv) > 2 else tempfile.gettempdir()
-    os.makedirs(work, exist_ok=True)
-    tmp = tempfile.mkdtemp(prefix="sweep-", dir=work)
-    try:
-        fake = os.path.join(tmp, "fake-grl-train")
-        with open(fake, "w") as f:
-            f.write(FAKE)
-        os.chmod(fake, os.stat(fake).st_mode | stat.S_IEXEC)
+    with scratch("sweep-", FAKE) as (tmp, fake):
         check_grid_cli(os.path.join(os.path.dirname(script), "grid.py"))
         check_grid_command(os.path.join(os.path.dirname(script), "grid.py"),
                            os.path.join(tmp, "command"))
         check_default_grid(script, fake, os.path.join(tmp, "default"))
         check_ablation_preset_and_resume(script, fake, os.path.join(tmp, "ablation"))
         check_bad_arguments(script, fake, os.path.join(tmp, "bad"))
-        check_slurm(os.path.join(os.path.dirname(script), "slurm-sweep.sh"), fake,
-                    os.path.join(tmp, "slurm"))
-    finally:
-        shutil.rmtree(tmp)
     print("sweep test: ok")
 
 
