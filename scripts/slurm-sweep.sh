@@ -126,8 +126,8 @@ forward() {
   [ -n "$child" ] && [ -z "$forwarded" ] || return 0
   forwarded=INT
   [ "$caught" != INT ] || forwarded=TERM
-  echo "$me: SIG$caught: sending SIG$forwarded to grl-train (pid $child), waiting for its checkpoint" >&2
   kill -s "$forwarded" "$child" 2>/dev/null || true
+  echo "$me: SIG$caught: sent SIG$forwarded to grl-train (pid $child), waiting for its checkpoint" >&2
 }
 # shellcheck disable=SC2317  # called by the traps below
 on_signal() {

@@ -52,7 +52,9 @@ if mode in ("stop", "loop"):
             signal.signal(sig, signal.SIG_DFL)
         for s in (signal.SIGTERM, signal.SIGINT):
             signal.signal(s, on_signal)
-        open(os.path.join(out, "training"), "w").close()
+        with open(os.path.join(out, "training.tmp"), "w") as f:
+            f.write(str(os.getpid()))
+        os.rename(os.path.join(out, "training.tmp"), os.path.join(out, "training"))
         while not got:
             time.sleep(0.02)
         time.sleep(0.5)  # the episode's end: the shell has to wait for it
@@ -91,8 +93,11 @@ class Task:
                               capture_output=True, text=True, timeout=120)
 
     def start(self, **env):
-        return subprocess.Popen(["bash", self.script], env=self.environment(env),
-                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        # SIGINT at its default, as slurmstepd starts the shell: a test started from a
+        # background job inherits it ignored, and a shell cannot trap what it got ignored.
+        return subprocess.Popen(["env", "--default-signal=INT", "bash", self.script],
+                                env=self.environment(env), stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
 
     def environment(self, env):
         merged = dict(self.env, **env)
@@ -243,7 +248,8 @@ def check_signal(task, events):
     while not os.path.exists(training):
         assert p.poll() is None and time.monotonic() < deadline, p.communicate()
         time.sleep(0.02)
-    stand_in = int(subprocess.check_output(["pgrep", "-P", str(p.pid)], text=True))
+    with open(training) as f:
+        stand_in = int(f.read())
     for sig, to_all in events:
         if to_all:
             os.kill(stand_in, sig)
