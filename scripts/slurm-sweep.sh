@@ -46,18 +46,18 @@
 #
 # Signals: grl-train finishes its episode, writes a checkpoint and exits on SIGTERM or SIGINT
 # (exit 128 + signal); a second signal of the same kind ends it at once. scancel and the time
-# limit send SIGTERM to every process of the job, this shell and grl-train alike, then
-# SIGKILL after KillWait (30 s by default; an episode takes well under a second here). So
-# grl-train runs in the background; this shell traps TERM, INT and USR1, sends grl-train once
-# the other one of TERM and INT than it got itself (INT for USR1) so that grl-train never gets
-# the same signal twice, waits for it to exit, starts no further run, and exits 128 + the
-# signal's number: the task shows as failed, and a resubmission resumes from the checkpoint.
-# --signal=B:USR1@120 asks Slurm for USR1 to this shell alone (B:, since USR1 would kill
-# grl-train) about two minutes before the time limit (Slurm may send it up to a minute
-# early): grl-train checkpoints before the limit's SIGTERM. This holds for every process
-# tracking: with proctrack/cgroup Slurm kills what is left when this shell exits, with
-# proctrack/linuxproc grl-train would otherwise outlive its job. A run stopped by --stop-after
-# in EXTRA leaves a checkpoint and counts as a success.
+# limit send SIGTERM to every process of the job, this shell and grl-train alike, and SIGKILL
+# after KillWait (30 s by default; an episode takes well under a second here). A shell that
+# died of that SIGTERM would take grl-train down with it under proctrack/cgroup (Slurm kills
+# what is left of a job whose batch shell ended), or leave it running under
+# proctrack/linuxproc. So grl-train runs in the background, and this shell traps TERM, INT
+# and USR1, sends grl-train once the one of INT and TERM it did not get itself (INT for TERM
+# and USR1, TERM for INT), waits for grl-train to exit, starts no further run and exits
+# 128 + the signal's number: the task ends CANCELLED (scancel) or FAILED, and a resubmission
+# resumes from the checkpoint. --signal=B:USR1@120 asks Slurm for USR1 to this shell alone
+# (B:, since USR1 would kill grl-train) about two minutes before the time limit (Slurm may
+# send it up to a minute early), so grl-train checkpoints before the limit's SIGTERM. A run
+# stopped by --stop-after in EXTRA leaves a checkpoint and counts as a success.
 #
 # Requests, sized from runs measured with /usr/bin/time -v on a 2-core AMD EPYC (Debian 12,
 # other builds loading both cores): a paper-preset d3qn run took 26 s wall and 358 MiB maximum
