@@ -145,6 +145,20 @@ TEST_CASE("a wrong SUMO_HOME does not matter: the run completes (schemas are nev
   CHECK(lines_of(slurp(dir / "run" / "train.csv")).size() == 2);
 }
 
+TEST_CASE("no SUMO_HOME at all: the run completes and nothing warns about it") {
+  const fs::path dir = fresh_dir("no_sumo_home");
+  write_text(dir / "config.json", tiny_run_config(dir / "sumo"));
+  const char* old = ::getenv("SUMO_HOME");
+  const std::optional<std::string> saved = old ? std::optional<std::string>(old) : std::nullopt;
+  ::unsetenv("SUMO_HOME");
+  const Outcome r = run_grl_train({"--config", (dir / "config.json").string(), "--out",
+                                   (dir / "run").string(), "--quiet"});
+  if (saved) ::setenv("SUMO_HOME", saved->c_str(), 1);
+  CHECK_MESSAGE(r.status == 0, r.output);
+  CHECK(r.output.find("SUMO_HOME") == std::string::npos);
+  CHECK(fs::exists(dir / "run" / "done"));
+}
+
 TEST_CASE("no sumo or netconvert on PATH: a cached network runs, a fresh one exits 1 naming netconvert") {
   const fs::path dir = fresh_dir("no_path");
   const fs::path empty_bin = dir / "bin";

@@ -5,7 +5,6 @@
 #include <libsumo/Simulation.h>
 
 #include <atomic>
-#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -30,8 +29,6 @@ class SumoSession {
           "grl::sumo: libsumo already has a simulation loaded by other code in this process "
           "(libsumo allows one simulation per process); close it first");
     }
-    // Without SUMO_HOME sumo warns and may look XML schemas up online.
-    ::setenv("SUMO_HOME", "/usr/share/sumo", /*overwrite=*/0);
   }
   SumoSession(const SumoSession&) = delete;
   SumoSession& operator=(const SumoSession&) = delete;
