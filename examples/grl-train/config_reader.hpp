@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace grl::train {
 
@@ -205,6 +206,15 @@ class JsonFieldReader {
   void nested(std::string_view key, Sub& sub) {
     if (const json* v = r_.find(key)) read_object(*v, r_.key_path(key) + ".", sub);
   }
+  void strings(std::string_view key, std::vector<std::string>& out) {
+    const json* v = r_.find(key);
+    if (!v) return;
+    bool shape = v->is_array();
+    if (shape)
+      for (const auto& e : *v) shape = shape && e.is_string() && !e.get<std::string>().empty();
+    if (!shape) throw r_.bad(key, *v, "expected an array of non-empty strings");
+    out = v->get<std::vector<std::string>>();
+  }
 
   /// Reads every field of `target` from `obj` and rejects keys the table does not list.
   template <class Target>
@@ -242,6 +252,9 @@ class JsonFieldWriter {
     ordered_json j = ordered_json::object();
     for_each_field(sub, JsonFieldWriter(j));
     out_[std::string(key)] = std::move(j);
+  }
+  void strings(std::string_view key, const std::vector<std::string>& v) {
+    out_[std::string(key)] = v;
   }
 
  private:

@@ -1,6 +1,7 @@
 // grl-train: the paper's experiment end to end (train, then greedy test episodes) for one
 // algorithm and one seed, writing config.json, meta.json, train/test CSV + JSONL,
-// checkpoints and a final `done` marker into --out.
+// checkpoints and a final `done` marker into --out. With --eval, greedy episodes of a
+// trained checkpoint (or of a baseline) into a new --out.
 //
 // Exit status: 0 success, 1 a failure while running (simulator, I/O, non-finite values),
 // 2 a bad command line or configuration (nothing written then), 3 an unusable checkpoint.
@@ -16,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -73,7 +75,8 @@ int main(int argc, char** argv) {
   std::string algo, preset, config_file, out_dir = "grl-train-out", resume;
   std::uint64_t seed = 0;
   std::int64_t episodes = 0, test_episodes = 0, checkpoint_every = 50, stop_after = 0;
-  bool print_config = false, quiet = false, force = false;
+  bool print_config = false, quiet = false, force = false, trajectories = false;
+  std::string eval_checkpoint, eval_mode;
   std::vector<std::string> algos(algo_names.begin(), algo_names.end());
   std::vector<std::string> presets(preset_names.begin(), preset_names.end());
   auto* o_algo = app.add_option("--algo", algo, "Agent (default d3qn) or the rule-based baseline")
@@ -99,6 +102,15 @@ int main(int argc, char** argv) {
                  "Stop after N training episodes of this process, leaving a checkpoint to --resume "
                  "(for time-limited job slots)")
       ->check(CLI::PositiveNumber);
+  auto* o_eval = app.add_option("--eval", eval_checkpoint,
+                                "Evaluate instead of training: greedy episodes (--episodes N, default the run's "
+                                "test_episodes) of this checkpoint, configured by its run's config.json, into a new "
+                                "--out; a baseline (--algo rule ...) needs no checkpoint")
+                     ->expected(0, 1);
+  auto* o_mode = app.add_option("--mode", eval_mode, "With --eval: control of the AVs (default the run's test_mode)")
+                     ->check(CLI::IsMember(std::vector<std::string>(control_mode_names.begin(), control_mode_names.end())));
+  app.add_flag("--trajectories", trajectories,
+               "Test/eval episodes also write <out>/episode-K/fcd.xml (SUMO's FCD output) and actions.csv");
   app.add_flag("--print-config", print_config, "Print the effective configuration as JSON and exit");
   app.add_flag("--quiet", quiet, "No progress output");
   app.add_flag("--force", force, "Start afresh in an --out that already holds a run");
@@ -117,7 +129,9 @@ int main(int argc, char** argv) {
   opts.stop_after = stop_after;
   opts.quiet = quiet;
   opts.force = force;
+  opts.trajectories = trajectories;
   opts.argv.assign(argv, argv + argc);
+  const bool eval = o_eval->count() > 0;
   TrainConfig cfg;
   try {
     ConfigOverrides flags;
@@ -126,6 +140,34 @@ int main(int argc, char** argv) {
     if (*o_seed) flags.seed = seed;
     if (*o_episodes) flags.episodes = episodes;
     if (*o_test) flags.test_episodes = test_episodes;
+    std::optional<json> file;
+    if (*o_mode && !eval) throw ConfigError("mode", "--mode goes with --eval; a training run sets --set test_mode=...");
+    if (eval) {
+      if (!resume.empty()) throw ConfigError("eval", "--eval and --resume do not go together");
+      if (!app.get_option("--out")->count())
+        throw ConfigError("eval", "--eval writes into a new directory: give it with --out DIR");
+      if (*o_test)
+        throw ConfigError("test_episodes", "--eval runs --episodes N greedy episodes; --test-episodes is for training runs");
+      if (*o_episodes) {  // the evaluation's episodes are test episodes
+        flags.test_episodes = episodes;
+        flags.episodes.reset();
+      }
+      if (!eval_checkpoint.empty()) {
+        const std::filesystem::path ckpt(eval_checkpoint);
+        if (!std::filesystem::is_regular_file(ckpt))
+          throw ConfigError("eval", "--eval '" + eval_checkpoint + "': no such checkpoint file");
+        // The run's own configuration gives the agent type and network shape.
+        if (const auto run_config = ckpt.parent_path() / "config.json"; std::filesystem::exists(run_config)) {
+          file = read_config_file(run_config.string());
+          if (file->is_object() && file->contains("scenario") && (*file)["scenario"].is_object())
+            (*file)["scenario"].erase("work_dir");  // the evaluation simulates in its own --out
+        }
+      }
+      if (*o_mode) {
+        if (!file) file = json::object();
+        if (file->is_object()) (*file)["test_mode"] = eval_mode;
+      }
+    }
     if (!resume.empty()) {
       // The run's own configuration, so a resumed run cannot silently become another one.
       opts.resume = resume;
@@ -136,8 +178,14 @@ int main(int argc, char** argv) {
                                     "--config, --set, --algo, --preset and --seed are not allowed with it");
       config_file = (opts.out / "config.json").string();
     }
-    std::optional<json> file;
-    if (!config_file.empty()) file = read_config_file(config_file);
+    if (!config_file.empty()) {
+      json f = read_config_file(config_file);
+      if (file && file->is_object() && f.is_object()) {
+        file->merge_patch(f);
+      } else {
+        file = std::move(f);
+      }
+    }
     for (const auto& s : sets) {
       if (!file) file = json::object();
       if (!file->is_object()) break;  // make_config names the document's fault
@@ -148,6 +196,9 @@ int main(int argc, char** argv) {
     limits.bytes_per_transition =
         grl::ReplayBuffer<Environment::num_nodes, Environment::num_features, float>::bytes_per_transition;
     cfg = make_config(file ? &*file : nullptr, flags, (opts.out / "sumo").string(), limits);
+    if (eval && eval_checkpoint.empty() && !is_baseline(cfg.algo))
+      throw ConfigError("eval", "--algo " + std::string(to_string(cfg.algo)) +
+                                    " learns: --eval needs its checkpoint (--eval CHECKPOINT)");
   } catch (const ConfigError& e) {
     std::cerr << "grl-train: " << e.what() << "\n";
     return 2;
@@ -157,6 +208,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   try {
+    if (eval) return run_eval(cfg, opts, eval_checkpoint);
     return run(cfg, opts);
   } catch (const grl::io::CheckpointError& e) {
     std::cerr << "\ngrl-train: " << e.what() << "\n";

@@ -32,6 +32,7 @@ struct RunOptions {
   std::int64_t stop_after = 0;  ///< > 0: stop (with a checkpoint) after this many training episodes
   bool quiet = false;
   bool force = false;
+  bool trajectories = false;  ///< test/eval episodes also write fcd.xml and actions.csv
   std::vector<std::string> argv;
 };
 
@@ -40,9 +41,10 @@ struct RunOptions {
 inline void prepare_new_run(const TrainConfig& cfg, const RunOptions& opts, int num_av,
                             const std::string& sumo_version) {
   namespace fs = std::filesystem;
-  if (fs::exists(opts.out / "train.csv") && !opts.force)
-    throw UsageError("'" + opts.out.string() + "' already holds a run (train.csv); use --resume " +
-                     (opts.out / checkpoint_name).string() + " to continue it or --force to start afresh");
+  for (const char* log : {"train.csv", "test.csv"})
+    if (fs::exists(opts.out / log) && !opts.force)
+      throw UsageError("'" + opts.out.string() + "' already holds a run (" + log + "); use --resume " +
+                       (opts.out / checkpoint_name).string() + " to continue it, another --out, or --force to start afresh");
   fs::create_directories(opts.out);
   // A previous run's files must not outlive it: a checkpoint left here would be resumed
   // (by scripts/sweep) against this run's logs.
@@ -71,6 +73,7 @@ inline int run(const TrainConfig& cfg, const RunOptions& opts) {
   Progress progress(Progress::detect(opts.quiet), cfg.episodes + cfg.test_episodes);
   return with_policy<Environment>(cfg.algo, cfg.architecture, [&]<class Policy>(std::type_identity<Policy>) {
     TrainLoop<Environment, Policy> loop(cfg, opts.out, opts.checkpoint_every, opts.stop_after, progress);
+    loop.record_trajectories(opts.trajectories);
     if (opts.resume.empty()) {
       prepare_new_run(cfg, opts, Environment::num_av, libsumo::Simulation::getVersion().second);
     } else {
@@ -78,6 +81,30 @@ inline int run(const TrainConfig& cfg, const RunOptions& opts) {
       prepare_resumed_run(cfg, opts);
     }
     return loop.run();
+  });
+}
+
+/// grl-train --eval: greedy episodes of a trained policy (loaded from `checkpoint`) or of a
+/// baseline (no checkpoint) into a new output directory; the checkpoint's run is only read.
+inline int run_eval(const TrainConfig& cfg, const RunOptions& opts, const std::filesystem::path& checkpoint) {
+  namespace fs = std::filesystem;
+  if (!checkpoint.empty()) {
+    std::error_code ec;
+    if (fs::equivalent(fs::absolute(opts.out), fs::absolute(checkpoint).parent_path(), ec))
+      throw UsageError("--out '" + opts.out.string() + "' is the directory of the checkpoint's run; an evaluation "
+                       "writes into a new directory and never touches the training run");
+  }
+  Progress progress(Progress::detect(opts.quiet), cfg.test_episodes);
+  return with_policy<Environment>(cfg.algo, cfg.architecture, [&]<class Policy>(std::type_identity<Policy>) {
+    TrainLoop<Environment, Policy> loop(cfg, opts.out, 0, 0, progress);
+    if (!checkpoint.empty()) loop.load_policy(checkpoint);  // before anything is written
+    prepare_new_run(cfg, opts, Environment::num_av, libsumo::Simulation::getVersion().second);
+    const auto meta_path = opts.out / "meta.json";
+    ordered_json meta = read_json_file(meta_path);
+    meta["evaluates"] = checkpoint.empty() ? ordered_json(nullptr) : ordered_json(fs::absolute(checkpoint).string());
+    write_json_atomic(meta_path, meta);
+    loop.record_trajectories(opts.trajectories);
+    return loop.evaluate();
   });
 }
 

@@ -17,6 +17,7 @@
 #include "episode_row.hpp"
 #include "progress.hpp"
 #include "run_files.hpp"
+#include "trajectories.hpp"
 
 #include <grl/io/checkpoint.hpp>
 #include <grl/io/metrics_log.hpp>
@@ -152,7 +153,12 @@ concept InstrumentedEnvironment = AgentRewardEnvironment<E> && requires(const E&
   { e.metrics().collisions } -> std::convertible_to<std::int64_t>;
   { e.metrics().actions_total() } -> std::convertible_to<long>;
   { e.metrics().commands_blocked } -> std::convertible_to<std::int64_t>;
-};
+  // For --trajectories: who is in a slot, what became of its command, SUMO's clock, and
+  // per-episode SUMO options (the FCD output file).
+  { e.vehicle_id(0) } -> std::convertible_to<std::string>;
+  { e.simulation_time() } -> std::convertible_to<double>;
+  e.slots().command;
+} && requires(E& e, std::vector<std::string> options) { e.set_episode_options(options); };
 
 /// A policy the loop can train, test and checkpoint: it acts and learns in Env (with per-AV
 /// rewards), reports its episode statistics and ε, and has checkpoint sections.
@@ -206,6 +212,29 @@ class TrainLoop {
                    " training episodes done" + (state_.phase == 1 ? ", testing" : ""));
   }
 
+  /// Loads the policy's state from a checkpoint of the same shape (a training run's, without
+  /// its trainer state, or one saved by save_checkpoint): for evaluation.
+  void load_policy(const std::filesystem::path& path) {
+    const auto reader = io::CheckpointReader::from_file(path);
+    reader.require_shape(policy_.shape_signature());
+    read_checkpoint(reader, policy_);
+  }
+
+  /// With trajectories, every test episode k also writes <out>/episode-k/fcd.xml (SUMO's
+  /// FCD output) and actions.csv (trajectories.hpp).
+  void record_trajectories(bool on) { trajectories_ = on; }
+
+  /// Greedy episodes only (cfg.test_episodes of them, in cfg.test_mode, the test phase's
+  /// seeds): writes test.csv/.jsonl and `done`; returns the exit status.
+  int evaluate() {
+    detail::stop_signal = 0;
+    std::signal(SIGINT, detail::on_stop_signal);
+    std::signal(SIGTERM, detail::on_stop_signal);
+    if (const int rc = test(test_mode()); rc >= 0) return rc;
+    finish();
+    return 0;
+  }
+
   /// Runs what is left of the run; returns the exit status.
   int run() {
     detail::stop_signal = 0;
@@ -217,9 +246,14 @@ class TrainLoop {
     if (state_.phase == 0) {
       if (const int rc = train(rule ? baseline : cfg_.train_mode); rc >= 0) return rc;
     }
-    if (const int rc = test(rule ? baseline : cfg_.test_mode); rc >= 0) return rc;
+    if (const int rc = test(test_mode()); rc >= 0) return rc;
     finish();
     return 0;
+  }
+
+  sumo::ControlMode test_mode() const {
+    if (!sumo_steers(cfg_.algo)) return cfg_.test_mode;
+    return cfg_.algo == Algo::rule ? sumo::ControlMode::rule_based : sumo::ControlMode::rule_based_reference;
   }
 
   const Timing& timing() const { return state_.timing; }
@@ -263,7 +297,14 @@ class TrainLoop {
     env.emplace(scenario(mode));
     const auto start = clock::now();
     for (std::int64_t e = 1; e <= cfg_.test_episodes; ++e) {
+      const auto trajectory_dir = out_ / ("episode-" + std::to_string(e));
+      if (trajectories_) {
+        std::filesystem::create_directories(trajectory_dir);
+        env->set_episode_options({"--fcd-output", std::filesystem::absolute(trajectory_dir / "fcd.xml").string()});
+        recorder_.begin();
+      }
       const EpisodeRow row = episode(*env, e, episode_seed(cfg_.scenario.seed, 1, e), false);
+      if (trajectories_) write_text_atomic(trajectory_dir / "actions.csv", recorder_.csv());
       const auto t_io = clock::now();
       log.write(row.values());
       state_.timing.io += seconds(t_io, clock::now());
@@ -279,15 +320,20 @@ class TrainLoop {
     EpisodeRow& row;
     const Env& env;
     clock::time_point prev;
+    ActionRecorder<Env>* recorder;  ///< null: no trajectories
     void lap(double& into) {
       const auto now = clock::now();
       into += seconds(prev, now);
       prev = now;
     }
     void after_reset(const observation_type&) { lap(t.sumo); }
-    void after_act(const actions_type&) { lap(t.act); }
+    void after_act(const actions_type& a) {
+      lap(t.act);
+      if (recorder) recorder->before_step(env, a);
+    }
     void after_step(const StepResult&) {
       lap(t.sumo);
+      if (recorder) recorder->after_step(env);
       const auto& terms = env.reward_terms();
       row.reward_intention += terms.intention;
       row.reward_speed += terms.average_speed;
@@ -304,7 +350,8 @@ class TrainLoop {
     row.episode = number;
     const RewardSignal signal =
         cfg_.reward_assignment == RewardAssignment::per_agent ? RewardSignal::per_agent : RewardSignal::shared;
-    row.reward = run_episode(policy_, env, seed, learn, signal, EpisodeHook{t, row, env, t_start}).total_reward;
+    ActionRecorder<Env>* recorder = trajectories_ && !learn ? &recorder_ : nullptr;
+    row.reward = run_episode(policy_, env, seed, learn, signal, EpisodeHook{t, row, env, t_start, recorder}).total_reward;
     const EpisodeStats stats = policy_.take_episode_stats();
     const auto& m = env.metrics();
     row.steps = m.steps;
@@ -412,6 +459,8 @@ class TrainLoop {
   bool resumed_ = false;
   std::int64_t last_updates_ = 0;
   std::int64_t steps_this_phase_ = 0;
+  bool trajectories_ = false;
+  ActionRecorder<Env> recorder_;
 };
 
 }  // namespace grl::train

@@ -8,7 +8,8 @@ agents and 4 baselines x 3 seeds = 24 runs) and its directories; skipping comple
 resuming checkpointed ones, a failing run making the sweep fail and a second call finishing
 the rest; an ablation entry's grl-train arguments; --preset on fresh runs only;
 --config/--preset/--algo/--seed/--set and their values dropped on resume; bad arguments
-rejected with exit 2 and a message naming them. Everything happens in a fresh directory under
+rejected with exit 2 and a message naming them; --grid's cross product, one sweep directory
+per combination with its --set values. Everything happens in a fresh directory under
 WORK_DIR, removed at the end. (scripts/slurm-sweep.sh: test_slurm_sweep.py.)
 """
 
@@ -169,6 +170,30 @@ def check_ablation_preset_and_resume(script, fake, sweep):
     assert not os.path.exists(os.path.join(out, "args.txt"))  # a dry run runs nothing
 
 
+def check_grid_axes(script, fake, sweep):
+    """--grid: the cross product of the axes, one sweep directory per combination, its
+    values as --set on the fresh runs (after the entry's own, before EXTRA)."""
+    r = run([sys.executable, script, "--out", sweep, "--algos", "dqn", "rule", "--seeds", "1",
+             "--grid", "gamma=0.9,0.99", "--grid", "scenario.hv_inflow=0.2,0.3,0.4",
+             "--grl-train", fake, "--", "--episodes", "2"])
+    assert r.returncode == 0 and "12 runs to do, 0 already complete" in r.stdout, r
+    combos = sorted(os.listdir(sweep))
+    assert combos == sorted(f"gamma={g},scenario.hv_inflow={h}"
+                            for g in ("0.9", "0.99") for h in ("0.2", "0.3", "0.4")), combos
+    for combo in combos:
+        assert sorted(os.listdir(os.path.join(sweep, combo))) == ["dqn", "rule"], combo
+        sets = [a for pair in combo.split(",") for a in ("--set", pair)]
+        out = os.path.join(sweep, combo, "dqn", "seed1")
+        args = recorded_args(os.path.join(sweep, combo), "dqn", 1)
+        assert args == ["--quiet", "--out", out, "--algo", "dqn", "--seed", "1", "--force",
+                        *sets, "--episodes", "2"], args
+    # Completed combinations are skipped like any completed run.
+    r = run([sys.executable, script, "--out", sweep, "--algos", "dqn", "rule", "--seeds", "1",
+             "--grid", "gamma=0.9,0.99", "--grid", "scenario.hv_inflow=0.2,0.3,0.4",
+             "--grl-train", fake])
+    assert r.returncode == 0 and "0 runs to do, 12 already complete" in r.stdout, r
+
+
 def check_bad_arguments(script, fake, sweep):
     for bad, named in ((["--algos", "bogus"], "bogus"),
                        (["--algos", "rule_self_loops"], "rule_self_loops"),
@@ -176,7 +201,12 @@ def check_bad_arguments(script, fake, sweep):
                        (["--algos", "dqn", "dqn"], "--algos"),
                        (["--seeds", "1", "1"], "--seeds"),
                        (["--jobs", "0"], "--jobs"),
-                       (["--preset", "paper", "--", "--preset", "tuned"], "--preset")):
+                       (["--preset", "paper", "--", "--preset", "tuned"], "--preset"),
+                       (["--grid", "gamma"], "--grid gamma"),
+                       (["--grid", "gamma=0.9,"], "--grid gamma=0.9,"),
+                       (["--grid", "=1,2"], "--grid =1,2"),
+                       (["--grid", "gamma=1,1"], "more than once"),
+                       (["--grid", "gamma=1", "--grid", "gamma=2"], "already a --grid axis")):
         r = run([sys.executable, script, "--out", sweep, "--grl-train", fake, *bad])
         assert r.returncode == 2 and named in r.stderr and not r.stdout, (bad, r)
     assert not os.path.exists(sweep)  # nothing was started
@@ -190,6 +220,7 @@ def main():
                            os.path.join(tmp, "command"))
         check_default_grid(script, fake, os.path.join(tmp, "default"))
         check_ablation_preset_and_resume(script, fake, os.path.join(tmp, "ablation"))
+        check_grid_axes(script, fake, os.path.join(tmp, "grid"))
         check_bad_arguments(script, fake, os.path.join(tmp, "bad"))
     print("sweep test: ok")
 

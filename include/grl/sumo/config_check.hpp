@@ -20,6 +20,14 @@ inline void validate(const RampScenarioConfig& c) {
                "0 < first < second < highway_length (" + fields::format_number(c.highway_length) +
                    "): two ramps in driving order on the highway");
   }
+  for (std::size_t i = 0; i < c.sumo_options.size(); ++i) {
+    for (auto reserved : reserved_sumo_options) {
+      if (c.sumo_options[i] == reserved) {
+        check.fail("sumo_options[" + std::to_string(i) + "]", "\"" + c.sumo_options[i] + "\"",
+                   "an option grl does not set itself (it sets -c, --seed and --xml-validation at every load)");
+      }
+    }
+  }
 }
 
 }  // namespace grl::sumo

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 namespace grl::sumo {
 
@@ -69,6 +70,10 @@ struct RampScenarioConfig {
   int hv_lane_change_mode = 513;        ///< reference HVs: FLOW's only_strategic_safe
   int av_rule_lane_change_mode = 1617;  ///< rule-based AVs: FLOW's no_cooperative_safe (LC2013)
 
+  /// More options for SUMO at every episode's load, e.g. {"--collision.action", "warn"} or
+  /// {"--fcd-output", "fcd.xml"}. The options grl sets itself are refused (validate()).
+  std::vector<std::string> sumo_options{};
+
   ControlMode mode = ControlMode::rl;
   std::uint64_t seed = 1;
   std::string work_dir = "grl-sumo";  ///< generated scenario files and the netconvert cache
@@ -114,7 +119,12 @@ void for_each_field(C& c, Visitor&& v) {
   v.integer("seed", c.seed, IntRange::at_least(0));
   v.text("work_dir", c.work_dir, "a directory path");
   v.text("netconvert", c.netconvert, "a program name or path");
+  v.strings("sumo_options", c.sumo_options);
 }
+
+/// SUMO options that grl passes at every load and a configuration may not repeat.
+inline constexpr std::array<std::string_view, 6> reserved_sumo_options{
+    "-c", "--configuration-file", "--seed", "--xml-validation", "-b", "--begin"};
 
 /// The `paper` preset (the default).
 inline RampScenarioConfig paper_preset() { return RampScenarioConfig{}; }

@@ -85,8 +85,11 @@ class RampEnvironment {
   /// and returns the first observation.
   const observation_type& reset(std::uint64_t seed) {
     started_ = false;
-    session_.load({"-c", files_.sumocfg.string(), "--seed", std::to_string(sumo_seed(seed)),
-                   "--xml-validation", "never"});
+    std::vector<std::string> args{"-c", files_.sumocfg.string(), "--seed", std::to_string(sumo_seed(seed)),
+                                  "--xml-validation", "never"};
+    args.insert(args.end(), config_.sumo_options.begin(), config_.sumo_options.end());
+    args.insert(args.end(), episode_options_.begin(), episode_options_.end());
+    session_.load(args);
     try {
       if (!geometry_ready_) read_geometry();
       clear_episode();
@@ -106,6 +109,11 @@ class RampEnvironment {
   }
   /// reset(config().seed).
   const observation_type& reset() { return reset(config_.seed); }
+
+  /// SUMO options for the following reset()s only, after the configuration's sumo_options:
+  /// per-episode outputs such as {"--fcd-output", "episode-3/fcd.xml"}. SUMO writes and closes
+  /// an episode's outputs when the next episode is loaded or the environment is destroyed.
+  void set_episode_options(std::vector<std::string> options) { episode_options_ = std::move(options); }
 
   /// One agent step: apply_actions, advance_simulation, finish_step.
   StepResult step(const actions_type& actions) {
@@ -130,6 +138,7 @@ class RampEnvironment {
     }
     int slot = -1;
     commands_ = 0;
+    slots_.command.fill(CommandStatus::none);
     try {
       for (slot = num_hv; slot < num_nodes; ++slot) {
         const auto s = static_cast<std::size_t>(slot);
@@ -143,10 +152,12 @@ class RampEnvironment {
           const int state = libsumo::Vehicle::getLaneChangeState(ids_[s], target > lane ? 1 : -1).first;
           if ((state & (detail::lca_unknown | detail::lca_blocked)) != 0) {
             ++metrics_.commands_blocked;
+            slots_.command[s] = CommandStatus::dropped;
             continue;
           }
         }
         libsumo::Vehicle::changeLane(ids_[s], target, config_.step_length);
+        slots_.command[s] = CommandStatus::sent;
         ++commands_;
       }
     } catch (const std::exception& e) {
@@ -211,6 +222,8 @@ class RampEnvironment {
   const RampScenarioConfig& config() const { return config_; }
   const ScenarioFiles& files() const { return files_; }
   const slot_table_type& slots() const { return slots_; }
+  /// The simulation time in s (SUMO's clock: warm-up included).
+  double simulation_time() const { return libsumo::Simulation::getTime(); }
   /// libsumo's ID of the vehicle in `slot` ("" while empty).
   const std::string& vehicle_id(int slot) const { return ids_.at(static_cast<std::size_t>(slot)); }
   /// Simulation steps since reset (warm-up included).
@@ -463,6 +476,7 @@ class RampEnvironment {
   int av_count_ = 0;
   int sim_step_ = 0;
   int commands_ = 0;
+  std::vector<std::string> episode_options_;
   bool any_colliding_ = false;
   bool geometry_ready_ = false;
   bool started_ = false;

@@ -16,6 +16,13 @@ enum class SlotStatus : std::uint8_t {
   left         ///< took an off-ramp or reached the highway's end: never queried again
 };
 
+/// What became of an AV's action in a step.
+enum class CommandStatus : std::uint8_t {
+  none,     ///< no lane change asked (straight, a lane at the edge of the road, a junction)
+  sent,     ///< the lane change went to SUMO
+  dropped   ///< the safety filter (rl_safe) held it back
+};
+
 /// State of every node slot (HV k in slot k, AV k in slot num_hv + k, k in departure order).
 template <class Sizes>
 struct SlotTable {
@@ -36,6 +43,8 @@ struct SlotTable {
   std::array<bool, size> collided{};
   /// This step: +1 the AV took its own off-ramp, -1 it left the highway anywhere else, 0 neither.
   std::array<std::int8_t, size> exit_event{};
+  /// This step's lane-change command of an AV slot.
+  std::array<CommandStatus, size> command{};
 
   static constexpr bool is_av(int slot) { return slot >= Sizes::num_hv; }
   bool present(int slot) const { return status[static_cast<std::size_t>(slot)] == SlotStatus::on_highway; }

@@ -9,6 +9,7 @@
 //   flag(key, bool&)                   text(key, std::string&, what_if_empty)
 //   choice(key, Enum&, names)          pair(key, std::array<double, 2>&, Range)
 //   nested(key, Sub&)                  (a sub-struct with its own for_each_field)
+//   strings(key, std::vector<std::string>&)   (a list of non-empty strings)
 
 #include <array>
 #include <charconv>
@@ -18,6 +19,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace grl {
 
@@ -124,6 +126,10 @@ class RangeCheck {
   template <class Sub>
   void nested(std::string_view key, const Sub& sub) const {
     for_each_field(sub, RangeCheck(what_, prefix_ + std::string(key) + "."));
+  }
+  void strings(std::string_view key, const std::vector<std::string>& v) const {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (v[i].empty()) fail(std::string(key) + "[" + std::to_string(i) + "]", "\"\"", "a non-empty string");
   }
 
   [[noreturn]] void fail(std::string_view key, const std::string& value, const std::string& expected) const {

@@ -1,0 +1,68 @@
+#pragma once
+// What grl-train --trajectories keeps of a test or evaluation episode besides SUMO's FCD
+// output: one actions.csv row per present AV and agent step, with the action the policy
+// asked for, what became of it, and the lane before and after the step.
+//
+//   step,time,slot,vehicle,requested,applied,lane_before,lane_after
+//   step: agent step from 1; time: SUMO's clock (s) when the action was taken; requested:
+//   0 left, 1 straight, 2 right; applied: 0 when the safety filter (rl_safe) dropped the lane
+//   change, else 1 (a straight action, or a change that went to SUMO); lanes: 0 = rightmost,
+//   lane_after -1 when the vehicle left the highway in that step.
+
+#include <grl/sumo/slot_table.hpp>
+
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+namespace grl::train {
+
+template <class Env>
+class ActionRecorder {
+ public:
+  static constexpr const char* header = "step,time,slot,vehicle,requested,applied,lane_before,lane_after\n";
+
+  void begin() {
+    text_ = header;
+    step_ = 0;
+  }
+
+  void before_step(const Env& env, const typename Env::actions_type& a) {
+    ++step_;
+    time_ = env.simulation_time();
+    const auto& slots = env.slots();
+    for (int n = Env::num_hv; n < Env::num_nodes; ++n) {
+      const auto s = static_cast<std::size_t>(n);
+      present_[s] = slots.present(n);
+      lane_before_[s] = slots.lane[s];
+      requested_[s] = a(n);
+    }
+  }
+
+  void after_step(const Env& env) {
+    const auto& slots = env.slots();
+    char line[160];
+    for (int n = Env::num_hv; n < Env::num_nodes; ++n) {
+      const auto s = static_cast<std::size_t>(n);
+      if (!present_[s]) continue;
+      const int applied = slots.command[s] == sumo::CommandStatus::dropped ? 0 : 1;
+      const int lane_after = slots.present(n) ? slots.lane[s] : -1;
+      std::snprintf(line, sizeof line, "%lld,%.2f,%d,%s,%d,%d,%d,%d\n", static_cast<long long>(step_), time_, n,
+                    env.vehicle_id(n).c_str(), requested_[s], applied, lane_before_[s], lane_after);
+      text_ += line;
+    }
+  }
+
+  const std::string& csv() const { return text_; }
+
+ private:
+  std::string text_;
+  long long step_ = 0;
+  double time_ = 0.0;
+  std::array<bool, Env::num_nodes> present_{};
+  std::array<int, Env::num_nodes> lane_before_{};
+  std::array<int, Env::num_nodes> requested_{};
+};
+
+}  // namespace grl::train
