@@ -22,8 +22,13 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 add_library(grl INTERFACE)
 add_library(grl::grl ALIAS grl)
 target_compile_features(grl INTERFACE cxx_std_20)
+# <grl/version.hpp> is generated from project(VERSION), so the number is written once; it
+# sits in the build tree's include/ beside the source headers and is installed with them.
+set(GRL_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+configure_file(cmake/version.hpp.in ${GRL_GENERATED_INCLUDE_DIR}/grl/version.hpp @ONLY)
 target_include_directories(grl INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${GRL_GENERATED_INCLUDE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(grl INTERFACE Eigen3::Eigen)
 
@@ -85,6 +90,7 @@ endif()
 # ---- install and export -----------------------------------------------------------
 if(GRL_INSTALL)
   install(DIRECTORY include/grl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(FILES ${GRL_GENERATED_INCLUDE_DIR}/grl/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/grl)
   set(_grl_export_targets grl)
   if(GRL_HAVE_SUMO)
     list(APPEND _grl_export_targets grl_sumo)

@@ -4,7 +4,7 @@
 # ctest finishes a fixture's setup, repeats included, before the tests that require it start.
 set(_pkg_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(_common -DWORK=${_pkg_work} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-  -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCXX=${CMAKE_CXX_COMPILER}
+  -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCXX=${CMAKE_CXX_COMPILER} -DVERSION=${PROJECT_VERSION}
   -DGENERATOR=${CMAKE_GENERATOR} -DTESTS_DIR=${CMAKE_CURRENT_SOURCE_DIR})
 
 add_test(NAME package:install

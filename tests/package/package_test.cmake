@@ -10,21 +10,29 @@ function(run)
   set(last_output "${out}" PARENT_SCOPE)
 endfunction()
 
+# The consumer prints "grl <version_string> <major>.<minor>.<patch>": both must be the
+# project's version, which <grl/version.hpp> is generated from.
+function(check_version output)
+  string(STRIP "${output}" output)
+  if(NOT output STREQUAL "grl ${VERSION} ${VERSION}")
+    message(FATAL_ERROR "consumer printed '${output}', expected 'grl ${VERSION} ${VERSION}'")
+  endif()
+endfunction()
+
 function(configure_build_run src bin)
   file(REMOVE_RECURSE ${bin})
   run(${CMAKE_COMMAND} -S ${src} -B ${bin} -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX}
       -DCMAKE_BUILD_TYPE=Release ${ARGN})
   run(${CMAKE_COMMAND} --build ${bin})
   run(${bin}/app)
-  if(NOT last_output MATCHES "^grl [0-9]+\\.[0-9]+\\.[0-9]+")
-    message(FATAL_ERROR "consumer printed '${last_output}', expected 'grl <version>'")
-  endif()
+  check_version("${last_output}")
 endfunction()
 
 if(STEP STREQUAL "install")
   file(REMOVE_RECURSE ${prefix})
   run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
-  foreach(f include/grl/grl.hpp share/cmake/grl/grlConfig.cmake share/cmake/grl/grlTargets.cmake
+  foreach(f include/grl/grl.hpp include/grl/version.hpp share/cmake/grl/grlConfig.cmake
+            share/cmake/grl/grlTargets.cmake
             share/cmake/grl/grlConfigVersion.cmake share/pkgconfig/grl.pc)
     if(NOT EXISTS ${prefix}/${f})
       message(FATAL_ERROR "install is missing ${f}")
@@ -59,6 +67,7 @@ elseif(STEP STREQUAL "pkg_config")
   endif()
   run(${CXX} -std=c++20 ${flags} ${TESTS_DIR}/app.cpp -o ${WORK}/pkg_config_app)
   run(${WORK}/pkg_config_app)
+  check_version("${last_output}")
 else()
   message(FATAL_ERROR "unknown STEP '${STEP}'")
 endif()
