@@ -21,8 +21,7 @@
 #include <grl/graph/csr.hpp>
 #include <grl/nn/kernels.hpp>
 #include <grl/nn/neighbourhood.hpp>
-
-#include <Eigen/Core>
+#include <grl/nn/simd.hpp>
 
 #include <algorithm>
 #include <cstddef>
@@ -109,7 +108,7 @@ namespace detail {
 template <int R, class S, class P>
 inline void tile_softmax(int n, const S* mask, const S* t, const S* s, S* p, S* u_out,
                          S* row_max, S* row_inv, int valid, bool store_stats, S scale = S(1)) {
-  using namespace Eigen::internal;
+  using namespace simd;
   const P zero = pset1<P>(S(0)), ninf = pset1<P>(-std::numeric_limits<S>::infinity());
   const P slope = pset1<P>(S(negative_slope));
   S tb[R] = {};
@@ -163,7 +162,7 @@ inline void tile_softmax(int n, const S* mask, const S* t, const S* s, S* p, S* 
 /// block adj; writes m and 1/Σ.
 template <int H, int C, class S>
 void dense_forward(const S* adj, const Graph<S>& g, const Output<S>& o, const DenseScratch<S>& w) {
-  using P = typename Eigen::internal::packet_traits<S>::type;
+  using P = simd::packet_t<S>;
   constexpr int R = neighbourhood::tile_rows<S>;
   constexpr int HC = H * C;
   for (int r0 = 0; r0 < g.n; r0 += R) {
@@ -185,8 +184,8 @@ void dense_forward(const S* adj, const Graph<S>& g, const Output<S>& o, const De
 /// tiles and is reduced across lanes once per column and head.
 template <int H, int C, class S>
 void dense_backward(const S* adj, const Graph<S>& g, const Gradients<S>& d, const DenseScratch<S>& w) {
-  using namespace Eigen::internal;
-  using P = typename packet_traits<S>::type;
+  using namespace simd;
+  using P = packet_t<S>;
   constexpr int R = neighbourhood::tile_rows<S>;
   constexpr int HC = H * C;
   const int n = g.n;
@@ -234,9 +233,9 @@ namespace detail {
 // value takes the same path as in the dense kernels.
 template <class S>
 inline void exp_in_place(S* v, int len) {
-  using namespace Eigen::internal;
-  using P = typename packet_traits<S>::type;
-  constexpr int ps = unpacket_traits<P>::size;
+  using namespace simd;
+  using P = packet_t<S>;
+  constexpr int ps = packet_size<P>;
   int k = 0;
   for (; k + ps <= len; k += ps) pstoreu(v + k, pexp(ploadu<P>(v + k)));
   if (k < len) {
@@ -305,9 +304,9 @@ inline void csr_softmax(const CsrView<S>& a, int i0, int i1, const S* t, const S
 template <int C, class S>
 inline void gather_row(int deg, const int* col, const S* w, const S* B, std::ptrdiff_t ldb, S* out, bool accumulate,
                        const S* bias) {
-  using namespace Eigen::internal;
+  using namespace simd;
   using P = kernels::detail::packet_for<S, C>;
-  constexpr int ps = kernels::detail::packet_size<P>;
+  constexpr int ps = packet_size<P>;
   constexpr int V = C / ps;
   P acc[V];
   for (int v = 0; v < V; ++v)

@@ -2,10 +2,10 @@
 // Small dense and sparse product kernels for the shapes of graph Q-networks (tens of rows,
 // widths 1..128). Eigen's general GEMM packs its operands into heap buffers once the
 // product is large, which breaks "no allocation after construction" and costs more than
-// the arithmetic at these sizes; these kernels use registers only (Eigen packets, so the
-// same code is SSE, AVX or AVX-512 as the build allows).
+// the arithmetic at these sizes; these kernels use registers only (Eigen packets through
+// nn/simd.hpp, so the same code is SSE, AVX or AVX-512 as the build allows).
 
-#include <Eigen/Core>
+#include <grl/nn/simd.hpp>
 
 #include <cstddef>
 #include <type_traits>
@@ -22,10 +22,10 @@ namespace grl::kernels {
 namespace detail {
 
 // The widest packet of S whose size divides W; S itself (size 1) when none does.
-template <class S, int W, class P = typename Eigen::internal::packet_traits<S>::type>
+template <class S, int W, class P = simd::packet_t<S>>
 struct fit_packet {
-  using half = typename Eigen::internal::unpacket_traits<P>::half;
-  static constexpr int size = Eigen::internal::unpacket_traits<P>::size;
+  using half = simd::half_t<P>;
+  static constexpr int size = simd::packet_size<P>;
   using type = std::conditional_t<
       W % size == 0, P,
       typename std::conditional_t<std::is_same_v<half, P>, fit_packet<S, W, S>,
@@ -39,17 +39,14 @@ struct fit_packet<S, W, S> {
 template <class S, int W>
 using packet_for = typename fit_packet<S, W>::type;
 
-template <class P>
-inline constexpr int packet_size = Eigen::internal::unpacket_traits<P>::size;
-
 // R rows x W columns of C from rows m0..m0+R of A; all accumulators stay in registers.
 template <int R, int W, class S>
 inline void gemm_block(int m0, int T, const S* A, std::ptrdiff_t a_m, std::ptrdiff_t a_t,
                        const S* B, std::ptrdiff_t ldb, S* C, std::ptrdiff_t ldc,
                        bool accumulate, const S* bias) {
-  using namespace Eigen::internal;
+  using namespace simd;
   using P = packet_for<S, W>;
-  constexpr int ps = packet_size<P>;
+  constexpr int ps = simd::packet_size<P>;
   constexpr int V = W / ps;
   P acc[R][V];
   for (int r = 0; r < R; ++r) {
@@ -88,13 +85,13 @@ inline void gemm(int M, int T, const S* A, std::ptrdiff_t a_m, std::ptrdiff_t a_
   using P = detail::packet_for<S, W>;
   // Wide rows run as column panels of two full packets: 8 rows x 2 packets of accumulators
   // keep the broadcast/load ratio of the 32-wide case instead of spilling or thinning R.
-  constexpr int panel = 2 * detail::packet_size<typename Eigen::internal::packet_traits<S>::type>;
-  if constexpr (W > panel && W % panel == 0 && detail::packet_size<P> > 1) {
+  constexpr int panel = 2 * simd::packet_size<simd::packet_t<S>>;
+  if constexpr (W > panel && W % panel == 0 && simd::packet_size<P> > 1) {
     for (int c = 0; c < W; c += panel)
       gemm<panel>(M, T, A, a_m, a_t, B + c, ldb, C + c, ldc, accumulate, bias ? bias + c : nullptr);
     return;
   }
-  constexpr int V = W / detail::packet_size<P>;
+  constexpr int V = W / simd::packet_size<P>;
   // Enough independent accumulators to hide FMA latency, few enough to stay in registers.
   constexpr int R = V >= 16 ? 1 : (16 / V > 8 ? 8 : 16 / V);
   int m = 0;
@@ -109,9 +106,9 @@ inline void gemm(int M, int T, const S* A, std::ptrdiff_t a_m, std::ptrdiff_t a_
 template <int W, class S>
 inline void csr_gather(int rows, const int* row_ptr, const int* col, const S* val, const S* B,
                        std::ptrdiff_t ldb, S* C, std::ptrdiff_t ldc) {
-  using namespace Eigen::internal;
+  using namespace simd;
   using P = detail::packet_for<S, W>;
-  constexpr int ps = detail::packet_size<P>;
+  constexpr int ps = simd::packet_size<P>;
   constexpr int V = W / ps;
   for (int i = 0; i < rows; ++i) {
     // Two accumulator sets (even and odd edges) halve the FMA dependency chain.
@@ -142,9 +139,9 @@ inline void csr_gather(int rows, const int* row_ptr, const int* col, const S* va
 template <int W, class S>
 inline void csr_scatter_transposed(int rows, const int* row_ptr, const int* col, const S* val,
                                    const S* B, std::ptrdiff_t ldb, S* C, std::ptrdiff_t ldc) {
-  using namespace Eigen::internal;
+  using namespace simd;
   using P = detail::packet_for<S, W>;
-  constexpr int ps = detail::packet_size<P>;
+  constexpr int ps = simd::packet_size<P>;
   constexpr int V = W / ps;
   for (int i = 0; i < rows; ++i) {
     P b[V];
@@ -160,9 +157,9 @@ inline void csr_scatter_transposed(int rows, const int* row_ptr, const int* col,
 /// a[0:W] · b[0:W].
 template <int W, class S>
 inline S dot(const S* a, const S* b) {
-  using namespace Eigen::internal;
+  using namespace simd;
   using P = detail::packet_for<S, W>;
-  constexpr int ps = detail::packet_size<P>;
+  constexpr int ps = simd::packet_size<P>;
   if constexpr (ps == 1) {
     S acc = S(0);
     for (int j = 0; j < W; ++j) acc += a[j] * b[j];
@@ -177,9 +174,9 @@ inline S dot(const S* a, const S* b) {
 /// y[0:W] += alpha * x[0:W].
 template <int W, class S>
 inline void axpy(S alpha, const S* x, S* y) {
-  using namespace Eigen::internal;
+  using namespace simd;
   using P = detail::packet_for<S, W>;
-  constexpr int ps = detail::packet_size<P>;
+  constexpr int ps = simd::packet_size<P>;
   const P a = pset1<P>(alpha);
   for (int v = 0; v < W / ps; ++v) pstoreu(y + v * ps, pmadd(a, ploadu<P>(x + v * ps), ploadu<P>(y + v * ps)));
 }

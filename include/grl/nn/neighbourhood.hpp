@@ -14,8 +14,7 @@
 // tile column is one packet and the column-major block is read contiguously.
 
 #include <grl/graph/csr.hpp>
-
-#include <Eigen/Core>
+#include <grl/nn/simd.hpp>
 
 #include <cstddef>
 
@@ -32,16 +31,16 @@ namespace grl::neighbourhood {
 
 /// Rows of a dense tile: the size of the widest packet of S (16 floats with AVX-512).
 template <class S>
-inline constexpr int tile_rows = Eigen::internal::packet_traits<S>::size;
+inline constexpr int tile_rows = simd::packet_size<simd::packet_t<S>>;
 
 /// The pattern of rows r0 .. r0 + valid - 1 of a dense column-major n x n block as an R x n
 /// column-major 0/1 tile: tile[j*R + r] = 1 when adj(r0 + r, j) != 0 (and, with
 /// exclude_self, r0 + r != j); rows r >= valid are 0, so a partial tile needs no special case.
 template <int R, class S>
 inline void pattern_tile(int n, const S* adj, int r0, int valid, bool exclude_self, S* tile) {
-  using namespace Eigen::internal;
-  using P = typename packet_traits<S>::type;
-  static_assert(unpacket_traits<P>::size == R, "pattern_tile: R must be the packet size");
+  using namespace simd;
+  using P = packet_t<S>;
+  static_assert(packet_size<P> == R, "pattern_tile: R must be the packet size");
   const P zero = pset1<P>(S(0)), one = pset1<P>(S(1));
   for (int j = 0; j < n; ++j) {
     const S* a = adj + static_cast<std::ptrdiff_t>(j) * n + r0;
