@@ -8,6 +8,8 @@ target_compile_definitions(nn_gnn_golden PRIVATE
   GRL_GNN_GOLDEN_FILE="${CMAKE_CURRENT_SOURCE_DIR}/data/gnn_golden.txt")
 grl_add_doctest(nn_chain SOURCES test_chain.cpp LABELS nn)
 grl_add_doctest(nn_optimizer SOURCES test_optimizer.cpp test_init.cpp LABELS nn)
+# Known answers of the random generator (reference SplitMix64 / xoshiro256** outputs).
+grl_add_doctest(nn_random SOURCES test_random.cpp LABELS nn)
 
 # Every allocation fails this binary: Eigen's runtime guard plus a counting operator new.
 grl_add_doctest(nn_noalloc SOURCES test_noalloc.cpp LABELS nn)

@@ -2,6 +2,7 @@
 // A small seeded generator with our own float mapping: std::uniform_real_distribution is
 // not specified bit-for-bit, so initial weights would differ between standard libraries.
 
+#include <array>
 #include <cstdint>
 
 namespace grl {
@@ -14,6 +15,15 @@ class Rng {
 
   explicit Rng(std::uint64_t seed = 0) noexcept { reseed(seed); }
 
+  /// A generator whose xoshiro256** state is `state` (not all zero), as the reference
+  /// implementation's s[0..3]: for continuing a recorded stream or checking published outputs.
+  static Rng from_state(const std::array<std::uint64_t, 4>& state) noexcept {
+    Rng r;
+    for (int i = 0; i < 4; ++i) r.state_[i] = state[i];
+    return r;
+  }
+
+  /// The state is the next four SplitMix64 outputs from `seed`.
   void reseed(std::uint64_t seed) noexcept {
     for (auto& s : state_) s = splitmix64(seed);
   }
@@ -45,15 +55,18 @@ class Rng {
     return static_cast<std::uint64_t>((static_cast<u128>((*this)()) * n) >> 64);
   }
 
- private:
-  static constexpr std::uint64_t rotl(std::uint64_t x, int k) noexcept {
-    return (x << k) | (x >> (64 - k));
-  }
+  /// SplitMix64 (Steele, Lea & Flood 2014; Vigna's splitmix64.c): advances x, returns the
+  /// next output.
   static std::uint64_t splitmix64(std::uint64_t& x) noexcept {
     std::uint64_t z = (x += 0x9E3779B97F4A7C15ULL);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
     return z ^ (z >> 31);
+  }
+
+ private:
+  static constexpr std::uint64_t rotl(std::uint64_t x, int k) noexcept {
+    return (x << k) | (x >> (64 - k));
   }
 
   std::uint64_t state_[4]{};
