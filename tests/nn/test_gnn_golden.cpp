@@ -6,6 +6,8 @@
 // rounding of short sums and of exp), float 2e-6 (measured <= 1.6e-7: inputs, parameters
 // and arithmetic rounded to float).
 
+#include "golden_file.hpp"
+
 #include <grl/graph/batch.hpp>
 #include <grl/nn/graph_attention.hpp>
 #include <grl/nn/graph_sage.hpp>
@@ -15,11 +17,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -30,60 +29,25 @@
 
 namespace {
 
-using Case = std::map<std::string, std::vector<double>>;
+using grl_test::golden_int;
+using grl_test::GoldenCase;
 
-// "case NAME", "KEY COUNT V...", "end"; lines starting with '#' are comments.
-std::map<std::string, Case> read_golden(const std::string& path) {
-  std::ifstream in(path);
-  REQUIRE_MESSAGE(in.good(), "cannot open " << path);
-  std::map<std::string, Case> cases;
-  std::string text, name;
-  while (std::getline(in, text)) {
-    if (text.empty() || text[0] == '#') continue;
-    std::istringstream line(text);
-    std::string key;
-    line >> key;
-    if (key == "case") {
-      line >> name;
-      continue;
-    }
-    if (key == "end") {
-      name.clear();
-      continue;
-    }
-    REQUIRE_MESSAGE(!name.empty(), "values outside a case: " << key);
-    std::size_t count = 0;
-    line >> count;
-    std::vector<double> values(count);
-    for (auto& v : values) {
-      std::string token;
-      line >> token;
-      v = std::strtod(token.c_str(), nullptr);  // repr() of a double reads back exactly
-    }
-    REQUIRE_MESSAGE(line, "short line for " << name << ": " << key);
-    cases[name][key] = values;
-  }
-  return cases;
-}
-
-const std::map<std::string, Case>& golden() {
-  static const auto cases = read_golden(GRL_GNN_GOLDEN_FILE);
+const std::map<std::string, GoldenCase>& golden() {
+  static const auto cases = grl_test::read_golden(GRL_GNN_GOLDEN_FILE);
   return cases;
 }
 
 constexpr int N = 9, In = 5;
 
-int scalar(const Case& c, const std::string& key) { return static_cast<int>(c.at(key).at(0)); }
-
 template <class Layer, class Scalar>
 void check_case(const std::string& name, double tolerance) {
   const std::string form = Layer::sparse ? "CSR" : "dense";  // INFO keeps a reference
   INFO("case " << name << ", " << form << ", " << sizeof(Scalar) * 8 << "-bit");
-  const Case& c = golden().at(name);
+  const GoldenCase& c = golden().at(name);
   constexpr int Out = Layer::output_width;
-  REQUIRE(scalar(c, "nodes") == N);
-  REQUIRE(scalar(c, "in") == In);
-  REQUIRE(scalar(c, "out") == Out);
+  REQUIRE(golden_int(c, "nodes") == N);
+  REQUIRE(golden_int(c, "in") == In);
+  REQUIRE(golden_int(c, "out") == Out);
   grl::GraphObservation<N, In, Scalar> obs;
   for (int i = 0; i < N; ++i) {
     for (int j = 0; j < N; ++j) obs.adjacency(i, j) = static_cast<std::uint8_t>(c.at("adjacency").at(i * N + j));
@@ -106,10 +70,10 @@ void check_case(const std::string& name, double tolerance) {
 
 template <int Out, int Heads, class Combine, class Bias>
 void check_gat(const std::string& name) {
-  const Case& c = golden().at(name);
-  REQUIRE(scalar(c, "heads") == Heads);
-  REQUIRE(scalar(c, "concat") == int(std::is_same_v<Combine, grl::Concat>));
-  REQUIRE(scalar(c, "bias") == int(Bias::enabled));
+  const GoldenCase& c = golden().at(name);
+  REQUIRE(golden_int(c, "heads") == Heads);
+  REQUIRE(golden_int(c, "concat") == int(std::is_same_v<Combine, grl::Concat>));
+  REQUIRE(golden_int(c, "bias") == int(Bias::enabled));
   using grl::DenseAggregation, grl::SparseAggregation, grl::Identity, grl::Trainable, grl::ForwardOnly;
   check_case<grl::GraphAttentionLayer<In, Out, Heads, Identity, Combine, Bias, DenseAggregation, double, Trainable>,
              double>(name, 1e-14);
@@ -123,11 +87,11 @@ void check_gat(const std::string& name) {
 
 template <int Out, class Reduce, class Root, class Norm, class Bias>
 void check_sage(const std::string& name) {
-  const Case& c = golden().at(name);
-  REQUIRE(scalar(c, "mean") == int(std::is_same_v<Reduce, grl::Mean>));
-  REQUIRE(scalar(c, "root") == int(Root::enabled));
-  REQUIRE(scalar(c, "normalize") == int(Norm::enabled));
-  REQUIRE(scalar(c, "bias") == int(Bias::enabled));
+  const GoldenCase& c = golden().at(name);
+  REQUIRE(golden_int(c, "mean") == int(std::is_same_v<Reduce, grl::Mean>));
+  REQUIRE(golden_int(c, "root") == int(Root::enabled));
+  REQUIRE(golden_int(c, "normalize") == int(Norm::enabled));
+  REQUIRE(golden_int(c, "bias") == int(Bias::enabled));
   using grl::DenseAggregation, grl::SparseAggregation, grl::Identity, grl::Trainable, grl::ForwardOnly;
   check_case<grl::GraphSageLayer<In, Out, Reduce, Identity, Bias, DenseAggregation, Root, Norm, double, Trainable>,
              double>(name, 1e-14);
