@@ -11,9 +11,8 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 
-#include <grl/graph/adjacency.hpp>
-#include <grl/graph/csr.hpp>
-#include <grl/graph/gcn_norm.hpp>
+#include "fixtures.hpp"
+
 #include <grl/nn/dense.hpp>
 #include <grl/nn/graph_conv.hpp>
 #include <grl/nn/kernels.hpp>
@@ -22,100 +21,23 @@
 #include <Eigen/Core>
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
 #include <string>
 #include <vector>
 
 namespace {
 
-using Scalar = float;
-constexpr double kAverageDegree = 8;  // edges per node, self-loop included
+using grl_bench::normalised_random_graph;
+using grl_bench::random_values;
+using grl_bench::Scalar;
+using grl_bench::set_rates;
 
-// A random undirected graph with self-loops and about kAverageDegree entries per row,
-// normalised. Generated once per size and kept (benchmarks are registered per F).
-const grl::CsrMatrix<Scalar>& random_graph(int n) {
-  static std::vector<std::pair<int, grl::CsrMatrix<Scalar>>> cache;
-  for (auto& [size, m] : cache)
-    if (size == n) return m;
-  grl::Rng rng(static_cast<std::uint64_t>(n));
-  std::vector<std::vector<int>> adj(static_cast<std::size_t>(n));
-  const double p_edge = n > 1 ? std::min(1.0, (kAverageDegree - 1) / (n - 1)) : 0.0;
-  if (n <= 2048) {
-    for (int i = 0; i < n; ++i)
-      for (int j = i + 1; j < n; ++j)
-        if (rng.uniform01() < p_edge) {
-          adj[i].push_back(j);
-          adj[j].push_back(i);
-        }
-  } else {  // sparse sampling: (degree - 1) / 2 random partners per node
-    for (int i = 0; i < n; ++i)
-      for (int k = 0; k < static_cast<int>((kAverageDegree - 1) / 2); ++k) {
-        const int j = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
-        if (j == i) continue;
-        adj[i].push_back(j);
-        adj[j].push_back(i);
-      }
-  }
-  std::vector<int> rows, cols;
-  std::vector<Scalar> ones;
-  for (int i = 0; i < n; ++i) {
-    adj[i].push_back(i);
-    std::sort(adj[i].begin(), adj[i].end());
-    adj[i].erase(std::unique(adj[i].begin(), adj[i].end()), adj[i].end());
-    for (int j : adj[i]) {
-      rows.push_back(i);
-      cols.push_back(j);
-      ones.push_back(1);
-    }
-  }
-  cache.emplace_back(n, grl::gcn_norm(grl::CsrMatrix<Scalar>::from_sorted_triplets(n, rows, cols, ones)));
-  return cache.back().second;
-}
-
-std::vector<Scalar> dense_of(const grl::CsrMatrix<Scalar>& m) {
-  const int n = m.rows();
-  std::vector<Scalar> d(static_cast<std::size_t>(n) * n, 0);
-  for (int i = 0; i < n; ++i)
-    for (int k = m.row_ptr()[i]; k < m.row_ptr()[i + 1]; ++k) d[m.col()[k] * n + i] = m.values()[k];  // column-major
-  return d;
-}
-
-std::vector<Scalar> random_values(std::size_t n, std::uint64_t seed) {
-  grl::Rng rng(seed);
-  std::vector<Scalar> v(n);
-  for (auto& x : v) x = static_cast<Scalar>(rng.uniform(-1, 1));
-  return v;
-}
-
-void set_rates(benchmark::State& state, double flops, double bytes) {
-  const auto it = static_cast<double>(state.iterations());
-  state.counters["flops"] = benchmark::Counter(flops * it, benchmark::Counter::kIsRate);
-  state.counters["bytes"] = benchmark::Counter(bytes * it, benchmark::Counter::kIsRate);
-}
-
+// One GraphConv layer on the normalised random graph (Â's values), timed by the shared loop.
 template <int F, class Agg>
 void gcn(benchmark::State& state, int n, bool backward) {
   using Layer = grl::GraphConvLayer<F, F, grl::ReLU, grl::NoBias, Agg, Scalar, grl::Trainable>;
-  constexpr bool sparse = std::is_same_v<Agg, grl::SparseAggregation>;
-  const auto& csr = random_graph(n);
-  const std::vector<Scalar> dense = sparse ? std::vector<Scalar>{} : dense_of(csr);
-  auto adj = grl::AdjacencyView<Scalar>::from_csr(csr);
-  if (!sparse) adj = grl::AdjacencyView<Scalar>::from_dense(n, dense.data());
-  Layer layer(n);
-  std::vector<Scalar> p(Layer::parameter_count), g(Layer::parameter_count);
-  grl::Rng rng(1);
-  Layer::init_parameters(p.data(), rng);
-  const auto x = random_values(static_cast<std::size_t>(n) * F, 2);
-  const auto dy = random_values(static_cast<std::size_t>(n) * F, 3);
-  layer.forward(p.data(), x.data(), n, adj);
-  for (auto _ : state) {
-    if (backward) {
-      benchmark::DoNotOptimize(layer.backward(p.data(), g.data(), dy.data(), true));
-    } else {
-      benchmark::DoNotOptimize(layer.forward(p.data(), x.data(), n, adj));
-    }
-    benchmark::ClobberMemory();
-  }
+  constexpr bool sparse = Layer::sparse;
+  const auto& csr = normalised_random_graph(n);
+  grl_bench::time_graph_layer<Layer>(state, csr, backward);
   const double nnz = csr.nonzeros();
   const double nf = double(n) * F, ff = double(F) * F;
   // Aggregation reads Â (dense: n², CSR: values + columns + row pointers) and X; the
@@ -134,8 +56,7 @@ void gcn(benchmark::State& state, int n, bool backward) {
 template <int F>
 void gcn_eigen_dynamic(benchmark::State& state, int n) {
   using Mat = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  const auto& csr = random_graph(n);
-  const auto d = dense_of(csr);
+  const auto d = grl_bench::dense_of(normalised_random_graph(n));
   const Mat A = Eigen::Map<const Eigen::MatrixXf>(d.data(), n, n);
   const Mat X = Mat::Random(n, F), W = Mat::Random(F, F);
   Mat H(n, F), Y(n, F);
@@ -153,7 +74,7 @@ void gcn_eigen_dynamic(benchmark::State& state, int n) {
 // CSR aggregation alone (Â·X): the memory-bound kernel of large sparse graphs.
 template <int F>
 void csr_aggregate(benchmark::State& state, int n) {
-  const auto& csr = random_graph(n);
+  const auto& csr = normalised_random_graph(n);
   const auto x = random_values(static_cast<std::size_t>(n) * F, 2);
   std::vector<Scalar> h(static_cast<std::size_t>(n) * F);
   for (auto _ : state) {
@@ -164,8 +85,7 @@ void csr_aggregate(benchmark::State& state, int n) {
   }
   const double nnz = csr.nonzeros();
   set_rates(state, 2 * nnz * F, nnz * 8 + (n + 1) * 4.0 + 2.0 * n * F * 4);
-  state.counters["edge_macs"] =
-      benchmark::Counter(nnz * F * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  grl_bench::set_rate(state, "edge_macs", nnz * F);
 }
 
 template <int In, int Out>

@@ -4,39 +4,28 @@
 //
 //   grl-bench --benchmark_filter='BM_QNet' --benchmark_min_time=0.05
 
+#include "fixtures.hpp"
+
 #include <grl/nn/optimizer.hpp>
 #include <grl/rl/q_network.hpp>
 
 #include <benchmark/benchmark.h>
 
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace {
 
-constexpr int N = 40, F = 8, A = 3, B = 32;
-constexpr int kHumans = 20;  // slots 0..19 HVs, 20..39 AVs (the ramp scenario's layout)
-
-// A ramp-like scene: all 40 vehicles present, AVs linked to each other and to HVs within
-// sensing range (here: with probability 0.25), self-loops; the mask selects the AVs.
-grl::GraphObservation<N, F, float> ramp_like_observation(grl::Rng& rng) {
-  grl::GraphObservation<N, F, float> obs;
-  for (int i = 0; i < N; ++i) {
-    obs.adjacency(i, i) = 1;
-    obs.mask[i] = i >= kHumans ? 1 : 0;
-    for (int f = 0; f < F; ++f) obs.features(i, f) = static_cast<float>(rng.uniform01());
-  }
-  for (int i = kHumans; i < N; ++i)
-    for (int j = 0; j < i; ++j)
-      if (j >= kHumans || rng.uniform01() < 0.25) obs.adjacency(i, j) = obs.adjacency(j, i) = 1;
-  return obs;
-}
+constexpr int N = grl_bench::ramp_slots, F = grl_bench::ramp_features, A = 3, B = 32;
+constexpr int kHumans = grl_bench::ramp_humans;
+using grl_bench::ramp_scene_random_links;
 
 template <class Net>
 typename Net::batch_type make_batch(int graphs, std::uint64_t seed) {
   grl::Rng rng(seed);
   auto batch = Net::make_batch(graphs);
-  for (int b = 0; b < graphs; ++b) batch.set_graph(b, ramp_like_observation(rng));
+  for (int b = 0; b < graphs; ++b) batch.set_graph(b, ramp_scene_random_links(rng));
   return batch;
 }
 
@@ -51,11 +40,6 @@ constexpr double forward_flops_per_graph() {
   return N * all_rows + (N - kHumans) * agent_rows;
 }
 
-void set_flops(benchmark::State& state, double flops) {
-  state.counters["flops"] =
-      benchmark::Counter(flops * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-}
-
 template <class Net>
 void qnet_forward(benchmark::State& state) {
   auto batch = make_batch<Net>(1, 1);
@@ -64,7 +48,7 @@ void qnet_forward(benchmark::State& state) {
     benchmark::DoNotOptimize(net.forward(batch).data());
     benchmark::ClobberMemory();
   }
-  set_flops(state, forward_flops_per_graph<Net>());
+  grl_bench::set_rate(state, "flops", forward_flops_per_graph<Net>());
 }
 
 template <class Net>
@@ -80,7 +64,7 @@ void qnet_forward_backward(benchmark::State& state) {
   }
   // Backward costs about twice the forward (weight and input gradients), less the first
   // layer's input gradient.
-  set_flops(state, B * 3 * forward_flops_per_graph<Net>());
+  grl_bench::set_rate(state, "flops", B * 3 * forward_flops_per_graph<Net>());
 }
 
 // The network work of one Double-DQN update on a batch of 32: Q(s) online, Q(s') online
@@ -101,14 +85,14 @@ void qnet_double_dqn_update(benchmark::State& state) {
     adam.step(online.parameters(), online.gradients());
     benchmark::ClobberMemory();
   }
-  set_flops(state, B * 5 * forward_flops_per_graph<Net>());
+  grl_bench::set_rate(state, "flops", B * 5 * forward_flops_per_graph<Net>());
 }
 
 // Filling one batch slot from an observation: copy features and mask, normalise Â (dense
 // and CSR). An update fills 2 x 32 of these (s and s').
 void graph_batch_set_graph(benchmark::State& state, grl::AdjacencyForms forms) {
   grl::Rng rng(1);
-  const auto obs = ramp_like_observation(rng);
+  const auto obs = ramp_scene_random_links(rng);
   grl::GraphBatch<N, F, float> batch(B, forms);
   int slot = 0;
   for (auto _ : state) {
