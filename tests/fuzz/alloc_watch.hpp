@@ -8,7 +8,7 @@
 
 #include <cstddef>
 
-namespace grl::fuzz {
+namespace grl_test {
 
 namespace detail {
 inline bool alloc_watch_armed = false;
@@ -35,4 +35,4 @@ class AllocWatch {
   std::size_t largest() const { return detail::alloc_watch_largest; }
 };
 
-}  // namespace grl::fuzz
+}  // namespace grl_test

@@ -8,23 +8,23 @@
 #include <grl/rl/heads.hpp>
 #include <grl/rl/q_network.hpp>
 
-namespace grl::fuzz {
+namespace grl_test {
 
 struct TinyArchitecture {
-  using encoder = Layers<Dense<4>>;
-  using graph_conv = GraphConv<4, ReLU, NoBias>;
-  using graph_fc = Layers<Dense<4>>;
-  using policy = Layers<Dense<4>>;
+  using encoder = grl::Layers<grl::Dense<4>>;
+  using graph_conv = grl::GraphConv<4, grl::ReLU, grl::NoBias>;
+  using graph_fc = grl::Layers<grl::Dense<4>>;
+  using policy = grl::Layers<grl::Dense<4>>;
 };
 
 inline constexpr int nodes = 4;
 inline constexpr int features = 3;
-using TinyAgent =
-    Agent<GraphQNetwork<nodes, features, 3, float, DuelingHead<3>, TinyArchitecture>, DoubleTarget>;
+using TinyAgent = grl::Agent<grl::GraphQNetwork<nodes, features, 3, float, grl::DuelingHead<3>, TinyArchitecture>,
+                             grl::DoubleTarget>;
 
 /// Small replay (two chunks at most) and a batch that a few transitions can fill.
-inline AgentParameters tiny_parameters() {
-  AgentParameters p;
+inline grl::AgentParameters tiny_parameters() {
+  grl::AgentParameters p;
   p.batch_size = 2;
   p.replay_capacity = 16;
   p.replay_start_size = 2;
@@ -51,4 +51,4 @@ inline TinyAgent::observation_type tiny_observation(int t) {
   return s;
 }
 
-}  // namespace grl::fuzz
+}  // namespace grl_test

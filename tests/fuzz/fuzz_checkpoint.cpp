@@ -26,7 +26,7 @@
 
 namespace {
 
-using grl::fuzz::TinyAgent;
+using grl_test::TinyAgent;
 
 // The agent's own buffers during a load (weights, Adam state, one replay chunk of 16 entries)
 // are a few KB; 64 KiB leaves room for std::string growth in error messages.
@@ -40,10 +40,10 @@ constexpr std::size_t allocation_margin = 64 * 1024;
 void load_and_use(std::vector<std::byte> bytes) {
   const std::size_t size = bytes.size();
   // A fresh agent each time: a failed load may leave an emptied replay, by contract.
-  TinyAgent agent(grl::fuzz::tiny_parameters());
+  TinyAgent agent(grl_test::tiny_parameters());
   bool loaded = false;
   {
-    grl::fuzz::AllocWatch watch;
+    grl_test::AllocWatch watch;
     try {
       grl::io::CheckpointReader reader(std::move(bytes), "checkpoint 'fuzz'");
       agent.read_checkpoint(reader);
@@ -61,8 +61,8 @@ void load_and_use(std::vector<std::byte> bytes) {
   }
   if (!loaded) return;
   try {
-    (void)agent.act(grl::fuzz::tiny_observation(1), false);
-    (void)agent.act(grl::fuzz::tiny_observation(2), true);
+    (void)agent.act(grl_test::tiny_observation(1), false);
+    (void)agent.act(grl_test::tiny_observation(2), true);
     if (agent.replay().size() >= 1) (void)agent.update();
   } catch (const std::exception& e) {
     finding("a loaded checkpoint made the agent throw:", e.what());

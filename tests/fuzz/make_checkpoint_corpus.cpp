@@ -16,16 +16,16 @@ int main(int argc, char** argv) {
   }
   const std::filesystem::path dir = argv[1];
   std::filesystem::create_directories(dir);
-  using grl::fuzz::TinyAgent;
-  TinyAgent agent(grl::fuzz::tiny_parameters());
+  using grl_test::TinyAgent;
+  TinyAgent agent(grl_test::tiny_parameters());
   agent.save(dir / "fresh_no_replay.ckpt");
   // Episodes of 5 steps: the last one ends with done, so the replay holds closed episodes.
   auto run_steps = [&agent](int first, int count) {
     for (int t = first; t < first + count; ++t) {
-      const auto s = grl::fuzz::tiny_observation(t);
+      const auto s = grl_test::tiny_observation(t);
       const auto a = agent.act(s);
       const bool done = t % 5 == 4;
-      agent.observe(s, a, 0.25 * t, grl::fuzz::tiny_observation(t + 1), grl::StepResult{0.25 * t, done, false});
+      agent.observe(s, a, 0.25 * t, grl_test::tiny_observation(t + 1), grl::StepResult{0.25 * t, done, false});
     }
   };
   run_steps(0, 7);  // mid-episode: the replay's newest state is open

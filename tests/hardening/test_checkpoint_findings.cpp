@@ -18,15 +18,15 @@
 
 namespace {
 
-using grl::fuzz::TinyAgent;
+using grl_test::TinyAgent;
 using Entry = TinyAgent::replay_type::Entry;
 
 /// A checkpoint of the tiny agent after 3 steps of one episode, with its replay.
 std::vector<std::byte> checkpoint_with_replay() {
-  TinyAgent agent(grl::fuzz::tiny_parameters());
+  TinyAgent agent(grl_test::tiny_parameters());
   for (int t = 0; t < 3; ++t) {
-    const auto s = grl::fuzz::tiny_observation(t);
-    agent.observe(s, TinyAgent::actions_type::Ones(), 1.0, grl::fuzz::tiny_observation(t + 1),
+    const auto s = grl_test::tiny_observation(t);
+    agent.observe(s, TinyAgent::actions_type::Ones(), 1.0, grl_test::tiny_observation(t + 1),
                   grl::StepResult{1.0, false, false});
   }
   grl::io::CheckpointWriter w(agent.shape_signature());
@@ -52,7 +52,7 @@ void fix_header(std::vector<std::byte>& file) {
 }
 
 std::string load_error(std::vector<std::byte> file) {
-  TinyAgent agent(grl::fuzz::tiny_parameters());
+  TinyAgent agent(grl_test::tiny_parameters());
   try {
     agent.read_checkpoint(grl::io::CheckpointReader(std::move(file), "checkpoint 'test'"));
   } catch (const grl::io::CheckpointError& e) {
@@ -81,7 +81,7 @@ TEST_CASE("a replay action beyond the agent's actions is rejected at load, namin
   CHECK(msg.find("replay entry 0 holds action 3 for slot 1, expected 0..2") != std::string::npos);
 
   // An agent whose replay failed to load keeps none of it (it would be sampled otherwise).
-  TinyAgent agent(grl::fuzz::tiny_parameters());
+  TinyAgent agent(grl_test::tiny_parameters());
   agent.read_checkpoint(grl::io::CheckpointReader(valid, "checkpoint 'valid'"));
   REQUIRE(agent.replay().size() == 3);
   CHECK_THROWS_AS(agent.read_checkpoint(grl::io::CheckpointReader(file, "checkpoint 'test'")),

@@ -13,11 +13,11 @@
 #include <span>
 #include <vector>
 
-namespace grl::test {
+namespace grl_test {
 
 inline std::vector<double> random_vector(std::size_t n, std::uint64_t seed, double lo = -1,
                                          double hi = 1) {
-  Rng rng(seed);
+  grl::Rng rng(seed);
   std::vector<double> v(n);
   for (auto& x : v) x = rng.uniform(lo, hi);
   return v;
@@ -82,4 +82,4 @@ inline void check_gradient(std::span<const double> analytic, std::span<const dou
   CHECK(relative_norm_error(analytic, numeric) < 1e-6);
 }
 
-}  // namespace grl::test
+}  // namespace grl_test

@@ -5,11 +5,11 @@
 #include <grl/graph/observation.hpp>
 #include <grl/nn/random.hpp>
 
-namespace grl::test {
+namespace grl_test {
 
 template <int N, int F, class Scalar>
-GraphObservation<N, F, Scalar> random_observation(Rng& rng, double density, double empty = 0.2) {
-  GraphObservation<N, F, Scalar> obs;
+grl::GraphObservation<N, F, Scalar> random_observation(grl::Rng& rng, double density, double empty = 0.2) {
+  grl::GraphObservation<N, F, Scalar> obs;
   bool present[N];
   for (int i = 0; i < N; ++i) present[i] = rng.uniform01() >= empty;
   for (int i = 0; i < N; ++i) {
@@ -23,4 +23,4 @@ GraphObservation<N, F, Scalar> random_observation(Rng& rng, double density, doub
   return obs;
 }
 
-}  // namespace grl::test
+}  // namespace grl_test

@@ -9,14 +9,14 @@
 #include <span>
 #include <vector>
 
-namespace grl::test {
+namespace grl_test {
 
 template <class Layer>
-void check_layer_gradients(int rows, const AdjacencyView<double>& adj, std::uint64_t seed) {
+void check_layer_gradients(int rows, const grl::AdjacencyView<double>& adj, std::uint64_t seed) {
   constexpr int In = Layer::input_width, Out = Layer::output_width;
   Layer layer(rows);
   std::vector<double> p(Layer::parameter_count);
-  Rng rng(seed);
+  grl::Rng rng(seed);
   Layer::init_parameters(p.data(), rng);
   // Biases are 0 in some layers' defaults elsewhere; make them random to exercise them.
   auto x = random_vector(static_cast<std::size_t>(rows) * In, seed + 1);
@@ -34,4 +34,4 @@ void check_layer_gradients(int rows, const AdjacencyView<double>& adj, std::uint
   check_gradient(dx_analytic, gx);
 }
 
-}  // namespace grl::test
+}  // namespace grl_test

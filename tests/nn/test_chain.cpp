@@ -44,19 +44,19 @@ TEST_CASE("a composed network's gradients match finite differences (inputs and p
   constexpr int N = 6, F = 8;
   Rng rng(3);
   GraphBatch<N, F, double> batch(2, AdjacencyForms::both);
-  for (int b = 0; b < 2; ++b) batch.set_graph(b, test::random_observation<N, F, double>(rng, 0.5));
+  for (int b = 0; b < 2; ++b) batch.set_graph(b, grl_test::random_observation<N, F, double>(rng, 0.5));
   Network<F, Mixed, double> net(batch.rows(), 17);
   std::vector<double> x(batch.features_data(), batch.features_data() + batch.rows() * F);
-  const auto r = test::random_vector(static_cast<std::size_t>(batch.rows()) * 3, 4);
-  auto loss = [&] { return test::dot(net.forward(x.data(), batch.rows(), batch.adjacency()), r.data(), r.size()); };
+  const auto r = grl_test::random_vector(static_cast<std::size_t>(batch.rows()) * 3, 4);
+  auto loss = [&] { return grl_test::dot(net.forward(x.data(), batch.rows(), batch.adjacency()), r.data(), r.size()); };
   loss();
   const double* dx = net.backward(r.data());
   const std::vector<double> dx_analytic(dx, dx + x.size());
   const std::vector<double> g(net.gradients().begin(), net.gradients().end());
-  const auto gp = test::numeric_gradient(net.parameters(), loss);
-  const auto gx = test::numeric_gradient(x, loss);
-  test::check_gradient(g, gp);
-  test::check_gradient(dx_analytic, gx);
+  const auto gp = grl_test::numeric_gradient(net.parameters(), loss);
+  const auto gx = grl_test::numeric_gradient(x, loss);
+  grl_test::check_gradient(g, gp);
+  grl_test::check_gradient(dx_analytic, gx);
 }
 
 template <class T>
@@ -66,7 +66,7 @@ TEST_CASE("the forward-only twin copies parameters and computes the same outputs
   constexpr int N = 5, F = 8;
   Rng rng(8);
   GraphBatch<N, F, float> batch(1, AdjacencyForms::both);
-  batch.set_graph(0, test::random_observation<N, F, float>(rng, 0.5, 0.0));
+  batch.set_graph(0, grl_test::random_observation<N, F, float>(rng, 0.5, 0.0));
   Network<F, Mixed> net(N, 9);
   InferenceNetwork<F, Mixed> twin(net);
   static_assert(!decltype(twin)::capability::trainable);

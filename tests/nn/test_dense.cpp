@@ -59,7 +59,7 @@ TEST_CASE_TEMPLATE("Dense gradients match finite differences", L,
                    DenseLayer<64, 32, ReLU, NoBias, double, Trainable>,
                    DenseLayer<32, 3, Identity, WithBias, double, Trainable>,
                    DenseLayer<5, 7, Identity, NoBias, double, Trainable>) {
-  grl::test::check_layer_gradients<L>(11, {}, 21);
+  grl_test::check_layer_gradients<L>(11, {}, 21);
 }
 
 TEST_CASE("activations: values and derivatives from the output") {

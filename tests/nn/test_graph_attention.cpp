@@ -124,14 +124,14 @@ void check_empty_slots_are_zero(const grl::AdjacencyView<double>& adj, int rows,
   Layer::init_parameters(p.data(), rng);
   for (std::size_t k = Layer::offset_bias; k < p.size(); ++k) p[k] = 0.25;  // a bias that would show
   // Every row of x non-zero, as the encoder's output is on empty slots in GraphQNetwork.
-  const auto x = grl::test::random_vector(static_cast<std::size_t>(rows) * Layer::input_width, 4, 0.5, 1.5);
+  const auto x = grl_test::random_vector(static_cast<std::size_t>(rows) * Layer::input_width, 4, 0.5, 1.5);
   const double* y = gat.forward(p.data(), x.data(), rows, adj);
   constexpr int Out = Layer::output_width;
   for (int k = 0; k < rows * Out; ++k) REQUIRE(std::isfinite(y[k]));
   for (int i : empty)
     for (int c = 0; c < Out; ++c) CHECK(y[i * Out + c] == 0.0);
   std::vector<double> g(p.size());
-  const auto dy = grl::test::random_vector(static_cast<std::size_t>(rows) * Out, 5);
+  const auto dy = grl_test::random_vector(static_cast<std::size_t>(rows) * Out, 5);
   const double* dx = gat.backward(p.data(), g.data(), dy.data());
   for (double v : g) REQUIRE(std::isfinite(v));
   for (int k = 0; k < rows * Layer::input_width; ++k) REQUIRE(std::isfinite(dx[k]));
@@ -176,7 +176,7 @@ void dense_and_csr_agree(double density, std::uint64_t seed) {
   constexpr int F = 6, Out = 8;
   grl::Rng rng(seed);
   grl::GraphBatch<N, F, double> batch(3, grl::AdjacencyForms::both);
-  for (int b = 0; b < 3; ++b) batch.set_graph(b, grl::test::random_observation<N, F, double>(rng, density));
+  for (int b = 0; b < 3; ++b) batch.set_graph(b, grl_test::random_observation<N, F, double>(rng, density));
   using D = GraphAttentionLayer<F, Out, Heads, ReLU, Combine, WithBias, DenseAggregation, double, Trainable>;
   using S = GraphAttentionLayer<F, Out, Heads, ReLU, Combine, WithBias, SparseAggregation, double, Trainable>;
   D dense(batch.rows());
@@ -186,7 +186,7 @@ void dense_and_csr_agree(double density, std::uint64_t seed) {
   for (std::size_t k = D::offset_bias; k < p.size(); ++k) p[k] = rng.uniform(-0.5, 0.5);
   const double* yd = dense.forward(p.data(), batch.features_data(), batch.rows(), batch.adjacency());
   const double* ys = sparse.forward(p.data(), batch.features_data(), batch.rows(), batch.adjacency());
-  const auto dy = grl::test::random_vector(static_cast<std::size_t>(batch.rows()) * Out, seed + 1);
+  const auto dy = grl_test::random_vector(static_cast<std::size_t>(batch.rows()) * Out, seed + 1);
   std::vector<double> gd(p.size()), gs(p.size());
   const double* dxd = dense.backward(p.data(), gd.data(), dy.data());
   const double* dxs = sparse.backward(p.data(), gs.data(), dy.data());
@@ -195,7 +195,7 @@ void dense_and_csr_agree(double density, std::uint64_t seed) {
   for (int k = 0; k < batch.rows() * F; ++k) worst = std::max(worst, std::abs(dxd[k] - dxs[k]));
   for (std::size_t k = 0; k < p.size(); ++k) worst = std::max(worst, std::abs(gd[k] - gs[k]));
   CHECK(worst < 1e-12);  // the same sums in a different order
-  CHECK(grl::test::any_nonzero(gd));
+  CHECK(grl_test::any_nonzero(gd));
 }
 
 }  // namespace

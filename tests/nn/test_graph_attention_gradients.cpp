@@ -42,8 +42,8 @@ void check_on_random_batch(std::uint64_t seed) {
   constexpr int In = L::input_width;
   grl::Rng rng(seed);
   grl::GraphBatch<7, In, double> batch(3, grl::AdjacencyForms::both);
-  for (int b = 0; b < 3; ++b) batch.set_graph(b, grl::test::random_observation<7, In, double>(rng, 0.4));
-  grl::test::check_layer_gradients<WithRandomBias<L>>(batch.rows(), batch.adjacency(), seed + 10);
+  for (int b = 0; b < 3; ++b) batch.set_graph(b, grl_test::random_observation<7, In, double>(rng, 0.4));
+  grl_test::check_layer_gradients<WithRandomBias<L>>(batch.rows(), batch.adjacency(), seed + 10);
 }
 
 template <int In, int Out, int H, class Act, class Comb, class Bias>
@@ -97,5 +97,5 @@ TEST_CASE_TEMPLATE("GraphAttention gradients on a directed graph", Agg, DenseAgg
   adj.dense = dense.data();
   adj.dense_stride = n * n;
   using L = GraphAttentionLayer<3, 4, 2, Identity, Concat, WithBias, Agg, double, Trainable>;
-  grl::test::check_layer_gradients<WithRandomBias<L>>(n, adj, 23);
+  grl_test::check_layer_gradients<WithRandomBias<L>>(n, adj, 23);
 }

@@ -67,8 +67,8 @@ TEST_CASE_TEMPLATE("GraphConv gradients match finite differences", L,
   constexpr int In = L::input_width;
   grl::Rng rng(5);
   grl::GraphBatch<7, In, double> batch(3, grl::AdjacencyForms::both);
-  for (int b = 0; b < 3; ++b) batch.set_graph(b, grl::test::random_observation<7, In, double>(rng, 0.4));
-  grl::test::check_layer_gradients<L>(batch.rows(), batch.adjacency(), 31);
+  for (int b = 0; b < 3; ++b) batch.set_graph(b, grl_test::random_observation<7, In, double>(rng, 0.4));
+  grl_test::check_layer_gradients<L>(batch.rows(), batch.adjacency(), 31);
 }
 
 TEST_CASE_TEMPLATE("GraphConv backward uses the transpose of a non-symmetric Â", Agg,
@@ -90,7 +90,7 @@ TEST_CASE_TEMPLATE("GraphConv backward uses the transpose of a non-symmetric Â"
   auto adj = grl::AdjacencyView<double>::from_csr(csr);
   adj.dense = dense.data();
   adj.dense_stride = n * n;
-  grl::test::check_layer_gradients<GraphConvLayer<3, 4, Identity, NoBias, Agg, double, Trainable>>(
+  grl_test::check_layer_gradients<GraphConvLayer<3, 4, Identity, NoBias, Agg, double, Trainable>>(
       n, adj, 41);
   // And both forms describe the same matrix: forward and backward agree.
   using D = GraphConvLayer<3, 4, Identity, NoBias, DenseAggregation, double, Trainable>;
@@ -99,7 +99,7 @@ TEST_CASE_TEMPLATE("GraphConv backward uses the transpose of a non-symmetric Â"
   S sp(n);
   std::vector<double> p(D::parameter_count), gd(p.size()), gs(p.size());
   D::init_parameters(p.data(), rng);
-  const auto x = grl::test::random_vector(n * 3, 5), dy = grl::test::random_vector(n * 4, 6);
+  const auto x = grl_test::random_vector(n * 3, 5), dy = grl_test::random_vector(n * 4, 6);
   const double* yd = d.forward(p.data(), x.data(), n, adj);
   const double* ys = sp.forward(p.data(), x.data(), n, adj);
   for (int k = 0; k < n * 4; ++k) CHECK(yd[k] == doctest::Approx(ys[k]).epsilon(1e-14));
@@ -115,7 +115,7 @@ void dense_and_csr_agree(double density, std::uint64_t seed) {
   constexpr int F = 16;
   grl::Rng rng(seed);
   grl::GraphBatch<N, F, double> batch(2, grl::AdjacencyForms::both);
-  for (int b = 0; b < 2; ++b) batch.set_graph(b, grl::test::random_observation<N, F, double>(rng, density));
+  for (int b = 0; b < 2; ++b) batch.set_graph(b, grl_test::random_observation<N, F, double>(rng, density));
   using D = GraphConvLayer<F, 8, ReLU, WithBias, DenseAggregation, double, Trainable>;
   using S = GraphConvLayer<F, 8, ReLU, WithBias, SparseAggregation, double, Trainable>;
   D dense(batch.rows());
@@ -124,7 +124,7 @@ void dense_and_csr_agree(double density, std::uint64_t seed) {
   D::init_parameters(p.data(), rng);
   const double* yd = dense.forward(p.data(), batch.features_data(), batch.rows(), batch.adjacency());
   const double* ys = sparse.forward(p.data(), batch.features_data(), batch.rows(), batch.adjacency());
-  const auto dy = grl::test::random_vector(static_cast<std::size_t>(batch.rows()) * 8, seed + 1);
+  const auto dy = grl_test::random_vector(static_cast<std::size_t>(batch.rows()) * 8, seed + 1);
   std::vector<double> gd(p.size()), gs(p.size());
   const double* dxd = dense.backward(p.data(), gd.data(), dy.data());
   const double* dxs = sparse.backward(p.data(), gs.data(), dy.data());
@@ -153,7 +153,7 @@ TEST_CASE("SelfLoopAggregation: each present node sees only itself, whatever its
   constexpr int N = 9, In = 4, Out = 5;
   grl::GraphBatch<N, In, double> with_edges(2), loops_only(2);
   for (int b = 0; b < 2; ++b) {
-    auto obs = grl::test::random_observation<N, In, double>(rng, 0.6, 0.3);
+    auto obs = grl_test::random_observation<N, In, double>(rng, 0.6, 0.3);
     with_edges.set_graph(b, obs);
     for (int i = 0; i < N; ++i)
       for (int j = 0; j < N; ++j)

@@ -104,8 +104,8 @@ void check_on_random_batch(std::uint64_t seed) {
   constexpr int In = L::input_width;
   grl::Rng rng(seed);
   grl::GraphBatch<7, In, double> batch(3, grl::AdjacencyForms::both);
-  for (int b = 0; b < 3; ++b) batch.set_graph(b, grl::test::random_observation<7, In, double>(rng, 0.4));
-  grl::test::check_layer_gradients<L>(batch.rows(), batch.adjacency(), seed + 10);
+  for (int b = 0; b < 3; ++b) batch.set_graph(b, grl_test::random_observation<7, In, double>(rng, 0.4));
+  grl_test::check_layer_gradients<L>(batch.rows(), batch.adjacency(), seed + 10);
 }
 
 template <class Reduce, class Act, class Bias, class Agg, class Root, class Norm>
@@ -160,7 +160,7 @@ void dense_and_csr_agree(double density, std::uint64_t seed) {
   constexpr int F = 6, Out = 5;
   grl::Rng rng(seed);
   grl::GraphBatch<N, F, double> batch(2, grl::AdjacencyForms::both);
-  for (int b = 0; b < 2; ++b) batch.set_graph(b, grl::test::random_observation<N, F, double>(rng, density));
+  for (int b = 0; b < 2; ++b) batch.set_graph(b, grl_test::random_observation<N, F, double>(rng, density));
   using D = GraphSageLayer<F, Out, Mean, ReLU, WithBias, DenseAggregation, RootWeight, L2Normalize, double, Trainable>;
   using S = GraphSageLayer<F, Out, Mean, ReLU, WithBias, SparseAggregation, RootWeight, L2Normalize, double, Trainable>;
   D dense(batch.rows());
@@ -169,7 +169,7 @@ void dense_and_csr_agree(double density, std::uint64_t seed) {
   D::init_parameters(p.data(), rng);
   const double* yd = dense.forward(p.data(), batch.features_data(), batch.rows(), batch.adjacency());
   const double* ys = sparse.forward(p.data(), batch.features_data(), batch.rows(), batch.adjacency());
-  const auto dy = grl::test::random_vector(static_cast<std::size_t>(batch.rows()) * Out, seed + 1);
+  const auto dy = grl_test::random_vector(static_cast<std::size_t>(batch.rows()) * Out, seed + 1);
   std::vector<double> gd(p.size()), gs(p.size());
   const double* dxd = dense.backward(p.data(), gd.data(), dy.data());
   const double* dxs = sparse.backward(p.data(), gs.data(), dy.data());

@@ -27,14 +27,14 @@ TEST_CASE("forward, backward and Adam allocate nothing after construction") {
   Rng rng(1);
   GraphBatch<N, F, float> batch(B, AdjacencyForms::both);
   std::vector<GraphObservation<N, F, float>> obs;
-  for (int b = 0; b < B; ++b) obs.push_back(test::random_observation<N, F, float>(rng, 0.3));
+  for (int b = 0; b < B; ++b) obs.push_back(grl_test::random_observation<N, F, float>(rng, 0.3));
   Network<F, Wide> net(B * N, 2);
   InferenceNetwork<F, Wide> target(net);
   Adam<float> adam(net.parameters().size());
   Sgd<float> sgd(net.parameters().size(), 1e-3);
   std::vector<float> dy(static_cast<std::size_t>(B) * N * 3, 0.01f);
 
-  test::AllocationGuard guard;
+  grl_test::AllocationGuard guard;
   for (int rep = 0; rep < 2; ++rep) {
     batch.resize(B);
     for (int b = 0; b < B; ++b) batch.set_graph(b, obs[b]);
@@ -65,12 +65,12 @@ TEST_CASE("GraphAttention and GraphSage forward and backward allocate nothing af
   Rng rng(3);
   GraphBatch<N, F, float> batch(B, AdjacencyForms::both);
   std::vector<GraphObservation<N, F, float>> obs;
-  for (int b = 0; b < B; ++b) obs.push_back(test::random_observation<N, F, float>(rng, 0.3));
+  for (int b = 0; b < B; ++b) obs.push_back(grl_test::random_observation<N, F, float>(rng, 0.3));
   Network<F, Attention> net(B * N, 4);
   InferenceNetwork<F, Attention> target(net);
   std::vector<float> dy(static_cast<std::size_t>(B) * N * 3, 0.01f);
 
-  test::AllocationGuard guard;
+  grl_test::AllocationGuard guard;
   for (int rep = 0; rep < 2; ++rep) {
     batch.resize(B);
     for (int b = 0; b < B; ++b) batch.set_graph(b, obs[b]);
@@ -85,7 +85,7 @@ TEST_CASE("GraphAttention and GraphSage forward and backward allocate nothing af
 }
 
 TEST_CASE("the allocation counter sees allocations (the tests above can fail)") {
-  test::AllocationGuard guard;
+  grl_test::AllocationGuard guard;
   // A direct call (not a new-expression, which the compiler may elide), kept alive by volatile.
   void* volatile p = ::operator new(16);
   const std::size_t n = guard.stop();

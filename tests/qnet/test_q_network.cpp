@@ -25,7 +25,7 @@ typename Net::batch_type random_batch(int graphs, std::uint64_t seed) {
   Rng rng(seed);
   typename Net::batch_type batch(graphs);
   for (int b = 0; b < graphs; ++b)
-    batch.set_graph(b, test::random_observation<Net::num_nodes, Net::num_features,
+    batch.set_graph(b, grl_test::random_observation<Net::num_nodes, Net::num_features,
                                                 typename Net::scalar_type>(rng, 0.3));
   return batch;
 }
@@ -117,7 +117,7 @@ TEST_CASE_TEMPLATE("graphs in one batch do not interact", Net, Plain, Dueling) {
     // Graph b again, drawn from the same generator sequence random_batch used.
     typename Net::batch_type::observation_type obs;
     Rng rng(7);
-    for (int k = 0; k <= b; ++k) obs = test::random_observation<N, F, float>(rng, 0.3);
+    for (int k = 0; k <= b; ++k) obs = grl_test::random_observation<N, F, float>(rng, 0.3);
     single.set_graph(0, obs);
     const auto& q = net.forward(single);
     for (int n = 0; n < N; ++n)
@@ -162,7 +162,7 @@ TEST_CASE("make_batch keeps the form the graph layer reads; a batch without it i
   static_assert(Plain::adjacency_forms == AdjacencyForms::dense);
   Rng rng(13);
   auto batch = Plain::make_batch(1);
-  const auto obs = test::random_observation<N, F, float>(rng, 0.3);
+  const auto obs = grl_test::random_observation<N, F, float>(rng, 0.3);
   batch.set_graph(0, obs);
   Plain net(1, 14);
   const Plain::q_matrix q = net.forward(batch);

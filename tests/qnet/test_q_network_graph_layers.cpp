@@ -40,7 +40,7 @@ void check_q_network_gradients(double density, std::uint64_t seed) {
   constexpr int B = 2;
   Rng rng(seed);
   auto batch = Net::make_batch(B);
-  for (int b = 0; b < B; ++b) batch.set_graph(b, test::random_observation<N, F, double>(rng, density));
+  for (int b = 0; b < B; ++b) batch.set_graph(b, grl_test::random_observation<N, F, double>(rng, density));
   Net net(B, seed + 1);
   typename Net::q_matrix r(B * N, A);
   for (int i = 0; i < r.size(); ++i) r.data()[i] = rng.uniform(-1, 1);
@@ -48,8 +48,8 @@ void check_q_network_gradients(double density, std::uint64_t seed) {
   loss();
   net.backward(r);
   const std::vector<double> g(net.gradients().begin(), net.gradients().end());
-  const auto numeric = test::numeric_gradient(net.parameters(), loss);
-  test::check_gradient(g, numeric);
+  const auto numeric = grl_test::numeric_gradient(net.parameters(), loss);
+  grl_test::check_gradient(g, numeric);
 }
 }  // namespace
 

@@ -1,7 +1,7 @@
 // Acting and updating with the Q-network allocate nothing in steady state (counting
 // operator new and Eigen's EIGEN_RUNTIME_NO_MALLOC guard).
 
-#include "../nn/alloc_counter.hpp"
+#include "alloc_counter.hpp"
 #include "../nn/graph_fixtures.hpp"
 
 #include <grl/nn/graph_attention.hpp>
@@ -28,14 +28,14 @@ TEST_CASE_TEMPLATE("Q-network forward, backward, twin and Adam allocate nothing"
   constexpr int B = 32;
   Rng rng(1);
   std::vector<GraphObservation<40, 8, float>> obs;
-  for (int b = 0; b < B; ++b) obs.push_back(test::random_observation<40, 8, float>(rng, 0.3));
+  for (int b = 0; b < B; ++b) obs.push_back(grl_test::random_observation<40, 8, float>(rng, 0.3));
   typename Net::batch_type batch(B), one(1);
   Net net(B, 2);
   typename Net::inference_type target(net);
   Adam<float> adam(net.parameters().size());
   typename Net::q_matrix dq = Net::q_matrix::Constant(B * 40, 3, 0.01f);
 
-  test::AllocationGuard guard;
+  grl_test::AllocationGuard guard;
   for (int rep = 0; rep < 2; ++rep) {
     one.set_graph(0, obs[rep]);
     net.forward(one);  // act

@@ -18,7 +18,7 @@ inline void grl_test_eigen_assert_failed() { ++eigen_refusals; }
     if (!(x)) ::grl_test_eigen_assert_failed(); \
   } while (false)
 
-#include "../nn/alloc_counter.hpp"  // the global operator new counter (nn's tests share it)
+#include "alloc_counter.hpp"  // tests/support: the global operator new counter
 
 #include <grl/env/leader_lane_env.hpp>
 #include <grl/rl/agents.hpp>
@@ -50,7 +50,7 @@ long steady_allocations(Agent& agent, Env& env, typename Env::observation_type& 
                         std::uint64_t& episode, int steps, bool count,
                         const SlotRewards* slot_rewards = nullptr) {
   eigen_refusals = 0;
-  std::optional<grl::test::AllocationGuard> guard;
+  std::optional<grl_test::AllocationGuard> guard;
   if (count) guard.emplace();
   for (int t = 0; t < steps; ++t) {
     const auto a = agent.act(s);
@@ -85,7 +85,7 @@ TEST_CASE_TEMPLATE("act, observe and update allocate nothing in steady state", A
   eigen_refusals = 0;
   std::size_t heap = 0;
   {
-    grl::test::AllocationGuard probe_guard;
+    grl_test::AllocationGuard probe_guard;
     auto* probe = new int(1);
     Eigen::VectorXf eigen_probe(16);
     heap = probe_guard.stop();

@@ -19,13 +19,13 @@ TEST_CASE("steady-state steps: our phases allocate nothing, libsumo's step is me
   for (;;) {
     // Straight-only actions on even steps give steps without any lane-change command.
     const auto& a = (env.simulation_step() % 2 == 0) ? Env::actions_type::Ones().eval() : actions.next();
-    const long a0 = grl_test::allocations.load();
+    const long a0 = grl_test::allocations();
     env.apply_actions(a);
-    const long a1 = grl_test::allocations.load();
+    const long a1 = grl_test::allocations();
     env.advance_simulation();
-    const long a2 = grl_test::allocations.load();
+    const long a2 = grl_test::allocations();
     const grl::StepResult r = env.finish_step();
-    const long a3 = grl_test::allocations.load();
+    const long a3 = grl_test::allocations();
     const bool events = env.last_events().any();
     if (!events && !prev_events) {
       ++steady;

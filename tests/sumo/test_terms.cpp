@@ -169,19 +169,19 @@ TEST_CASE("building tensors and the reward allocates nothing") {
     put(t, i, Table::is_av(i) ? i % 2 : -1, 10.0 * i, i % 3, i % 3, 5.0);
   }
   Obs obs;
-  const long before = grl_test::allocations.load();
+  const long before = grl_test::allocations();
   double sink = 0.0;
   for (int k = 0; k < 100; ++k) {
     build_observation(t, c, obs);
     sink += compute_reward(t, c, k % 2).total;
   }
-  CHECK(grl_test::allocations.load() - before == 0);
+  CHECK(grl_test::allocations() - before == 0);
   CHECK(sink != 0.0);
 }
 
 TEST_CASE("lane IDs parse into road kind, index and lane without allocating") {
   using detail::Road;
-  const long before = grl_test::allocations.load();
+  const long before = grl_test::allocations();
   int lane = -7;
   Road r = detail::classify_lane("highway_1_2", &lane);
   CHECK(r.kind == Road::highway);
@@ -193,7 +193,7 @@ TEST_CASE("lane IDs parse into road kind, index and lane without allocating") {
   r = detail::classify_lane("off_ramp_0_0", &lane);
   CHECK(r.kind == Road::off_ramp);
   CHECK(r.index == 0);
-  CHECK(grl_test::allocations.load() - before == 0);
+  CHECK(grl_test::allocations() - before == 0);
   for (const char* bad : {"", "highway_1", "highway__0", "ramp_0_0", "highway_1x_0", ":highway_1", "off_ramp_0_"}) {
     CAPTURE(bad);
     CHECK(detail::classify_lane(bad, &lane).kind == Road::unknown);
