@@ -6,6 +6,10 @@ option(GRL_WARNINGS_AS_ERRORS "Treat warnings on grl's own targets as errors" OF
 # the `default` preset turns it on for the local main job and the benchmarks.
 option(GRL_NATIVE "Compile grl's own benchmarks and grl-train for this CPU (-march=native)" OFF)
 
+# LeakSanitizer suppressions of libsumo's one-time allocations (cmake/lsan_libsumo.supp), as the
+# environment of our tests and examples: sanitizer builds read it, others ignore it.
+set(GRL_LSAN_ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_LIST_DIR}/lsan_libsumo.supp")
+
 function(grl_target_options target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
   if(GRL_WARNINGS_AS_ERRORS)

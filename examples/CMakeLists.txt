@@ -32,11 +32,8 @@ foreach(src IN LISTS _grl_examples)
   if(_grl_needs_sumo GREATER -1)
     target_link_libraries(example_${name} PRIVATE grl::sumo)
     list(APPEND _grl_labels sumo)
-    # LeakSanitizer: libsumo's XML parser (xerces-c, ICU) keeps one-time allocations until
-    # exit; they are SUMO's, not the example's (as in tests/sumo/lsan_suppressions.hpp).
-    set(_grl_supp ${CMAKE_CURRENT_BINARY_DIR}/lsan_libsumo.supp)
-    file(WRITE ${_grl_supp} "leak:libxerces-c\nleak:libicuuc\n")
-    set(_grl_env "LSAN_OPTIONS=suppressions=${_grl_supp}")
+    # LeakSanitizer: libsumo's one-time allocations are SUMO's, not the example's.
+    set(_grl_env "${GRL_LSAN_ENVIRONMENT}")
   endif()
   if(_grl_needs_bench GREATER -1)
     find_package(benchmark REQUIRED)

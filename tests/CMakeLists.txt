@@ -9,7 +9,8 @@ endif()
 grl_target_options(grl_doctest_main)
 
 # grl_add_doctest(<name> SOURCES <file>... [LIBS <target>...] [LABELS <label>...])
-# One executable; every doctest TEST_CASE becomes its own ctest entry.
+# One executable; every doctest TEST_CASE becomes its own ctest entry, run with the LSan
+# suppressions of libsumo (GRL_LSAN_ENVIRONMENT: tests run SUMO, or grl-train, which does).
 function(grl_add_doctest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -17,11 +18,11 @@ function(grl_add_doctest name)
   # tests/support: helpers every suite may use (scratch_dir.hpp).
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   grl_target_options(${name})
-  set(_props)
+  set(_props ENVIRONMENT "${GRL_LSAN_ENVIRONMENT}")
   if(ARG_LABELS)
-    set(_props PROPERTIES LABELS "${ARG_LABELS}")
+    list(APPEND _props LABELS "${ARG_LABELS}")
   endif()
-  doctest_discover_tests(${name} TEST_PREFIX "${name}:" ${_props}
+  doctest_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES ${_props}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 

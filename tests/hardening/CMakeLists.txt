@@ -6,7 +6,6 @@ target_include_directories(hardening_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/te
 if(GRL_HAVE_SUMO)
   grl_add_doctest(hardening_simulator SOURCES test_simulator_faults.cpp LIBS grl::sumo
     LABELS "hardening;sumo")
-  target_include_directories(hardening_simulator PRIVATE ${PROJECT_SOURCE_DIR}/tests/sumo)
 else()
   grl_missing("hardening_simulator is not built: it needs SUMO (grl::sumo, see GRL_WITH_SUMO)")
 endif()

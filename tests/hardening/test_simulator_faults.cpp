@@ -2,7 +2,6 @@
 // and a vehicle of an unknown flow. Each must end the step with an exception naming the
 // vehicle and what was expected, never a crash or a silently dropped vehicle.
 
-#include "lsan_suppressions.hpp"
 #include "scratch_dir.hpp"
 #include "tamper_routes.hpp"
 

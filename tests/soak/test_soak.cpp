@@ -5,7 +5,6 @@
 // Under AddressSanitizer RSS is dominated by the allocator's quarantine, so the bound is
 // not asserted there; LeakSanitizer checks the same runs for leaks instead.
 
-#include "lsan_suppressions.hpp"
 #include "scratch_dir.hpp"
 
 #include <grl/rl/agents.hpp>

@@ -2,7 +2,6 @@
 // Shared set-up of the real-SUMO tests: a per-test work directory of the process's own and a
 // deterministic random action source.
 
-#include "lsan_suppressions.hpp"
 #include "scratch_dir.hpp"
 
 #include <grl/sumo.hpp>
