@@ -22,14 +22,6 @@
 #include <string>
 #include <vector>
 
-#ifdef __SANITIZE_ADDRESS__
-// Sanitizer builds: libsumo's XML parser (xerces-c with ICU converters) keeps one-time
-// allocations until exit that LeakSanitizer would report as grl-train's leaks.
-extern "C" __attribute__((used)) const char* __lsan_default_suppressions() {
-  return "leak:libxerces-c\nleak:libicuuc\n";
-}
-#endif
-
 namespace {
 
 using namespace grl::train;
