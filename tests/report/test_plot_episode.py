@@ -1,0 +1,289 @@
+#!/usr/bin/python3
+"""scripts/plot-episode on a small synthetic episode.
+
+    test_plot_episode.py SCRIPTS/plot-episode [WORK_DIR]
+
+The episode is built here: an fcd.xml of seven vehicles on the scenario's roads (highway_0/1/2,
+the junctions :highway_1/2_..., off_ramp_0/1; x shifted by a netOffset as netconvert does), with
+one lane change, an own-ramp exit on each ramp, a wrong-ramp exit, an AV and an HV driving off
+the road end, an HV vanishing mid-highway and one still on the road at the end; and an
+actions.csv of seven requests, one dropped, one made while its vehicle is on a ramp and one
+after it has left (both unmatched), lanes given as indices, lane ids and a junction lane. The --summary counts are compared with the ones known
+from the construction, both PNGs are checked (non-empty, PNG signature), and so are the run
+folder layout (episode-<k>/, --episode, --out), SUMO's collision output (a collision reported on
+two steps is one) and the errors (exit 2, naming the file and line). Everything happens in a
+fresh directory under WORK_DIR (default TMPDIR), removed at the end.
+"""
+
+import csv
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+SPEED, DT, END = 10.0, 1.0, 60  # m/s, s, the last timestep
+X_SHIFT = 12.5  # netconvert's netOffset: SUMO's x is not the position along the road
+# The road: highway_0 [0, 190), junction highway_1 [190, 220), highway_1 [220, 390),
+# junction highway_2 [390, 420), highway_2 [420, 500]; ramps 70 m long.
+HW_START = (0.0, 220.0, 420.0)
+HW_END = (190.0, 390.0, 500.0)
+RAMP_LENGTH = 70.0
+
+# id: (vType or None, lane, departure time, route: "through" / ramp index, vanishes at position)
+VEHICLES = {
+    "hv.0": ("hv", 1, 0, "through", None),    # off the road end
+    "av_0.0": ("av_0", 1, 0, 0, None),        # lane 1 -> 0 at 60 m, its own ramp 0
+    "av_1.0": ("av_1", 0, 2, 0, None),        # bound for ramp 1, takes ramp 0
+    "av_1.1": (None, 0, 4, 1, None),          # no vType: the id says av_1; its own ramp 1
+    "av_0.1": ("av_0", 2, 6, "through", None),  # off the road end
+    "hv.1": ("hv", 2, 1, "through", 250.0),   # vanishes on highway_1
+    "hv.2": ("hv", 1, 30, "through", None),   # still on the road at the last timestep
+}
+LANE_CHANGE = ("av_0.0", 60.0, 0)  # vehicle, position, new lane
+
+
+def where(vid, s):
+    """(lane id, pos, x) of vehicle `vid` at road position s, None once it has left."""
+    vtype, lane, _, route, vanish = VEHICLES[vid]
+    if vid == LANE_CHANGE[0] and s >= LANE_CHANGE[1]:
+        lane = LANE_CHANGE[2]
+    if vanish is not None and s >= vanish:
+        return None
+    if route in (0, 1) and s >= HW_START[route + 1]:  # past the junction onto off_ramp_<route>
+        p = s - HW_START[route + 1]
+        return (f"off_ramp_{route}_0", p, HW_START[route + 1] + X_SHIFT + 0.7 * p) if p <= RAMP_LENGTH else None
+    for k in range(3):
+        if s < HW_START[k]:  # inside junction highway_k: its ramp link or straight on
+            junction = f":highway_{k}_0_0" if route == k - 1 else f":highway_{k}_1_{lane}"
+            return junction, s - HW_END[k - 1], s + X_SHIFT
+        if s < HW_END[k] or (k == 2 and s <= HW_END[k]):
+            return f"highway_{k}_{lane}", s - HW_START[k], s + X_SHIFT
+    return None
+
+
+def fcd_xml():
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>', "<!-- a synthetic fcd-output -->",
+             '<fcd-export xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance">']
+    for step in range(END + 1):
+        t = step * DT
+        lines.append(f'    <timestep time="{t:.2f}">')
+        for vid, (vtype, _, depart, _, _) in VEHICLES.items():
+            if t < depart:
+                continue
+            w = where(vid, SPEED * (t - depart))
+            if w is None:
+                continue
+            lane, pos, x = w
+            type_attr = f' type="{vtype}"' if vtype else ""
+            lines.append(f'        <vehicle id="{vid}" x="{x:.2f}" y="70.71" angle="90.00"{type_attr} '
+                         f'speed="{SPEED:.2f}" pos="{pos:.2f}" lane="{lane}" slope="0.00"/>')
+        lines.append("    </timestep>")
+    lines.append("</fcd-export>")
+    return "\n".join(lines) + "\n"
+
+
+ACTION_HEADER = ["step", "time", "slot", "vehicle", "requested", "applied", "lane_before", "lane_after"]
+# Positions 5 m from a bin's edge, so an offset or origin off by more than that changes a bin.
+ACTION_ROWS = [
+    [0, "2.00", 20, "av_0.0", 2, 1, 1, 1],                             # at 20 m: right
+    [1, "5.00", 21, "av_1.0", 1, 1, "highway_0_0", "highway_0_0"],    # at 30 m: straight, lane ids
+    [2, "11.00", 23, "av_0.1", 0, 0, 2, 2],                            # at 50 m: left, dropped
+    [2, "11.00", 22, "av_1.1", 2, 1, 0, 0],                            # at 70 m: right
+    [3, "25.00", 20, "av_0.0", 1, 1, "off_ramp_0_0", "off_ramp_0_0"],  # on the ramp: unmatched
+    [3, "23.00", 22, "av_1.1", 1, 1, ":highway_1_1_0", ":highway_1_1_0"],  # 190 m, in the junction
+    [4, "57.00", 23, "av_0.1", 1, 1, 2, 2],  # it left at 56 s: unmatched
+]
+
+
+def write_actions(path, rows=ACTION_ROWS, header=ACTION_HEADER):
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        w.writerows(rows)
+
+
+def write_episode(folder, actions=True, collisions=False):
+    os.makedirs(folder)
+    with open(os.path.join(folder, "fcd.xml"), "w") as f:
+        f.write(fcd_xml())
+    if actions:
+        write_actions(os.path.join(folder, "actions.csv"))
+    if collisions:  # SUMO with collision.action warn reports the collision on every step it lasts
+        with open(os.path.join(folder, "collisions.xml"), "w") as f:
+            f.write('<?xml version="1.0" encoding="UTF-8"?>\n<collisions>\n')
+            for t, pos in ((24.0, 10.0), (25.0, 20.0)):
+                f.write(f'    <collision time="{t:.2f}" type="collision" lane="highway_1_2" pos="{pos:.2f}" '
+                        'collider="hv.1" victim="av_0.1" colliderType="hv" victimType="av_0" '
+                        'colliderSpeed="10.00" victimSpeed="10.00"/>\n')
+            f.write("</collisions>\n")
+
+
+def run(script, *args):
+    return subprocess.run([script, *args], capture_output=True, text=True, timeout=300)
+
+
+def check_png(path):
+    with open(path, "rb") as f:
+        head = f.read(8)
+    assert head == PNG_SIGNATURE and os.path.getsize(path) > 10000, (path, head, os.path.getsize(path))
+
+
+EXPECTED_EXITS = {"av": {"own_ramp": 2, "wrong_ramp": 1, "road_end": 1, "vanished": 0, "on_road_at_end": 0},
+                  "hv": {"road_end": 1, "ramp": 0, "vanished": 1, "on_road_at_end": 1}}
+EXPECTED_ENDS = {"av_0.0": "own_ramp", "av_0.1": "road_end", "av_1.0": "wrong_ramp", "av_1.1": "own_ramp",
+                 "hv.0": "road_end", "hv.1": "vanished", "hv.2": "on_road_at_end"}
+
+
+def check_summary(ep, name, folder):
+    assert ep["episode"] == name and ep["dir"] == folder, ep
+    assert ep["timesteps"] == END + 1 and ep["time"] == [0.0, END * DT] and ep["lanes"] == 3, ep
+    assert ep["vehicles"] == {"total": 7, "hv": 3, "av": 4, "av_ramp_0": 2, "av_ramp_1": 2, "other": 0}, ep
+    assert ep["lane_changes"] == {"total": 1, "av": 1, "hv": 0, "left": 0, "right": 1}, ep
+    assert ep["exits"] == EXPECTED_EXITS, ep["exits"]
+    assert ep["vehicle_ends"] == EXPECTED_ENDS, ep["vehicle_ends"]
+    # The junctions from the FCD alone: the furthest sample on highway_r (10 m steps: 180, 380)
+    # to the start of highway_(r+1), with SUMO's x shift removed.
+    assert ep["ramp_junctions"] == {"off_ramp_0": [180.0, 220.0], "off_ramp_1": [380.0, 420.0]}, ep
+
+
+def check_episode_folder(script, tmp):
+    folder = os.path.join(tmp, "one")
+    write_episode(folder)
+    r = run(script, folder)
+    assert r.returncode == 0, r
+    paths = r.stdout.split()
+    assert paths == [os.path.join(folder, "plot-spacetime.png"), os.path.join(folder, "plot-actions.png")], r.stdout
+    for p in paths:
+        check_png(p)
+    r = run(script, folder, "--summary", "--out", os.path.join(tmp, "pictures", "one"))
+    assert r.returncode == 0, r
+    [ep] = json.loads(r.stdout)["episodes"]
+    check_summary(ep, "one", folder)
+    assert ep["collisions"] is None, ep  # no collisions.xml: unknown, not zero
+    assert ep["png"] == {"spacetime": os.path.join(tmp, "pictures", "one-spacetime.png"),
+                         "actions": os.path.join(tmp, "pictures", "one-actions.png")}, ep["png"]
+    for p in ep["png"].values():
+        check_png(p)
+    a = ep["actions"]
+    assert {k: a[k] for k in ("total", "left", "straight", "right", "dropped", "unmatched")} == \
+        {"total": 7, "left": 1, "straight": 4, "right": 2, "dropped": 1, "unmatched": 2}, a
+    assert a["dropped_by_action"] == {"left": 1, "straight": 0, "right": 0}, a
+    assert a["by_bin"] == [
+        {"from": 0.0, "to": 25.0, "left": 0, "straight": 0, "right": 1, "dropped": 0},
+        {"from": 25.0, "to": 50.0, "left": 0, "straight": 1, "right": 0, "dropped": 0},
+        {"from": 50.0, "to": 75.0, "left": 1, "straight": 0, "right": 1, "dropped": 1},
+        {"from": 175.0, "to": 200.0, "left": 0, "straight": 1, "right": 0, "dropped": 0}], a["by_bin"]
+
+
+def check_run_folder(script, tmp):
+    run_dir = os.path.join(tmp, "run")
+    write_episode(os.path.join(run_dir, "episode-1"))
+    write_episode(os.path.join(run_dir, "episode-2"), actions=False, collisions=True)
+    os.makedirs(os.path.join(run_dir, "episode-3"))  # not written yet: skipped with a note
+    prefix = os.path.join(tmp, "run-pictures", "p")
+    r = run(script, run_dir, "--summary", "--out", prefix)
+    assert r.returncode == 0, r
+    eps = json.loads(r.stdout)["episodes"]
+    assert [e["episode"] for e in eps] == ["episode-1", "episode-2"], eps
+    for e in eps:
+        check_summary(e, e["episode"], os.path.join(run_dir, e["episode"]))
+    assert eps[0]["png"] == {"spacetime": prefix + "-episode-1-spacetime.png",
+                             "actions": prefix + "-episode-1-actions.png"}, eps[0]["png"]
+    assert eps[1]["png"] == {"spacetime": prefix + "-episode-2-spacetime.png"}, eps[1]["png"]
+    assert eps[1]["actions"] is None and eps[1]["collisions"] == 1, eps[1]
+    assert eps[0]["collisions"] is None and eps[0]["actions"]["total"] == 7, eps[0]
+    for e in eps:
+        for p in e["png"].values():
+            check_png(p)
+    assert "episode-3: no fcd.xml, skipped" in r.stderr, r.stderr
+    assert os.path.join(run_dir, "episode-2", "actions.csv") + ": missing" in r.stderr, r.stderr
+    r = run(script, run_dir, "--episode", "2")
+    assert r.returncode == 0 and r.stdout.split() == [os.path.join(run_dir, "episode-2", "plot-spacetime.png")], r
+
+
+def expect_error(script, what, *args):
+    r = run(script, *args)
+    assert r.returncode == 2 and what in r.stderr and not r.stdout, (what, r)
+
+
+def broken_episode(tmp, name, fcd=None, actions_rows=None, actions_header=ACTION_HEADER):
+    folder = os.path.join(tmp, name)
+    os.makedirs(folder)
+    path = os.path.join(folder, "fcd.xml")
+    with open(path, "w") as f:
+        f.write(fcd_xml() if fcd is None else fcd)
+    if actions_rows is not None:
+        write_actions(os.path.join(folder, "actions.csv"), actions_rows, actions_header)
+    return folder
+
+
+def check_errors(script, tmp):
+    expect_error(script, "not a directory", os.path.join(tmp, "missing"))
+    empty = os.path.join(tmp, "empty")
+    os.makedirs(empty)
+    expect_error(script, f"{empty}: no episodes", empty)
+    os.makedirs(os.path.join(tmp, "unwritten", "episode-1"))
+    expect_error(script, "no episode-<k> folder has an fcd.xml", os.path.join(tmp, "unwritten"))
+    expect_error(script, "--episode 9: no", os.path.join(tmp, "run"), "--episode", "9")
+    expect_error(script, "episode-1, episode-2, episode-3", os.path.join(tmp, "run"), "--episode", "9")
+
+    f = broken_episode(tmp, "empty-fcd", fcd="")
+    expect_error(script, os.path.join(f, "fcd.xml") + ": empty file", f)
+    lines = fcd_xml().split("\n")
+    k = next(i for i, line in enumerate(lines) if "<vehicle" in line) + 1  # 1-based line of a vehicle
+    no_pos = list(lines)
+    no_pos[k - 1] = no_pos[k - 1].replace(' pos="', ' position="')
+    f = broken_episode(tmp, "no-pos", fcd="\n".join(no_pos))
+    expect_error(script, f"{os.path.join(f, 'fcd.xml')} line {k}: <vehicle> without the attribute 'pos'", f)
+    bad_number = list(lines)
+    bad_number[k - 1] = bad_number[k - 1].replace(' x="', ' x="east')
+    f = broken_episode(tmp, "bad-x", fcd="\n".join(bad_number))
+    expect_error(script, f"fcd.xml line {k}: x='east", f)
+    mismatched = list(lines)
+    mismatched[k + 1] = "</fcd-export>"
+    f = broken_episode(tmp, "mismatched", fcd="\n".join(mismatched))
+    expect_error(script, f"fcd.xml line {k + 2}: not well-formed XML", f)
+    f = broken_episode(tmp, "other-root", fcd="<routes>\n</routes>\n")
+    expect_error(script, "fcd.xml line 1: root element <routes>", f)
+    f = broken_episode(tmp, "no-vehicles", fcd='<fcd-export>\n<timestep time="0.00"/>\n</fcd-export>\n')
+    expect_error(script, "no vehicle in any of its 1 timesteps", f)
+
+    rows = [list(r) for r in ACTION_ROWS]
+    rows[1][4] = 5
+    f = broken_episode(tmp, "bad-action", actions_rows=rows)
+    expect_error(script, f"{os.path.join(f, 'actions.csv')} line 3: requested='5'", f)
+    rows = [list(r) for r in ACTION_ROWS]
+    rows[2][6] = "lane two"
+    f = broken_episode(tmp, "bad-lane", actions_rows=rows)
+    expect_error(script, "actions.csv line 4: lane_before='lane two'", f)
+    f = broken_episode(tmp, "short-row", actions_rows=[ACTION_ROWS[0][:5]])
+    expect_error(script, "actions.csv line 2: 5 fields, the header has 8", f)
+    f = broken_episode(tmp, "bad-header", actions_rows=ACTION_ROWS,
+                       actions_header=[c for c in ACTION_HEADER if c != "applied"] + ["extra"])
+    expect_error(script, "actions.csv line 1: header", f)
+    f = broken_episode(tmp, "empty-actions", actions_rows=[])
+    open(os.path.join(f, "actions.csv"), "w").close()
+    expect_error(script, "actions.csv line 1: empty file", f)
+    expect_error(script, "one episode's folder", f, "--episode", "1")
+
+
+def main():
+    # A directory of this process's own (under TMPDIR unless one is given), removed at the end.
+    script = sys.argv[1]
+    work = sys.argv[2] if len(sys.argv) > 2 else tempfile.gettempdir()
+    os.makedirs(work, exist_ok=True)
+    tmp = tempfile.mkdtemp(prefix="plot-episode-", dir=work)
+    try:
+        check_episode_folder(script, tmp)
+        check_run_folder(script, tmp)
+        check_errors(script, tmp)
+    finally:
+        shutil.rmtree(tmp)
+    print("plot-episode test: ok")
+
+
+if __name__ == "__main__":
+    main()
