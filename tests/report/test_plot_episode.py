@@ -7,8 +7,9 @@ The episode is built here: an fcd.xml of seven vehicles on the scenario's roads 
 the junctions :highway_1/2_..., off_ramp_0/1; x shifted by a netOffset as netconvert does), with
 one lane change, an own-ramp exit on each ramp, a wrong-ramp exit, an AV and an HV driving off
 the road end, an HV vanishing mid-highway and one still on the road at the end; and an
-actions.csv of seven requests, one dropped, one made while its vehicle is on a ramp and one
-after it has left (both unmatched), lanes given as indices, lane ids and a junction lane. The --summary counts are compared with the ones known
+actions.csv of eight requests, one dropped, one made while its vehicle is on a ramp and one
+after it has left (both unmatched), lanes given as indices, lane ids and a junction lane, with
+its clock on the FCD's or one step ahead (as grl-train writes it). The --summary counts are compared with the ones known
 from the construction, both PNGs are checked (non-empty, PNG signature), and so are the run
 folder layout (episode-<k>/, --episode, --out), SUMO's collision output (a collision reported on
 two steps is one) and the errors (exit 2, naming the file and line). Everything happens in a
@@ -88,29 +89,31 @@ def fcd_xml():
 ACTION_HEADER = ["step", "time", "slot", "vehicle", "requested", "applied", "lane_before", "lane_after"]
 # Positions 5 m from a bin's edge, so an offset or origin off by more than that changes a bin.
 ACTION_ROWS = [
-    [0, "2.00", 20, "av_0.0", 2, 1, 1, 1],                             # at 20 m: right
-    [1, "5.00", 21, "av_1.0", 1, 1, "highway_0_0", "highway_0_0"],    # at 30 m: straight, lane ids
-    [2, "11.00", 23, "av_0.1", 0, 0, 2, 2],                            # at 50 m: left, dropped
-    [2, "11.00", 22, "av_1.1", 2, 1, 0, 0],                            # at 70 m: right
-    [3, "25.00", 20, "av_0.0", 1, 1, "off_ramp_0_0", "off_ramp_0_0"],  # on the ramp: unmatched
-    [3, "23.00", 22, "av_1.1", 1, 1, ":highway_1_1_0", ":highway_1_1_0"],  # 190 m, in the junction
-    [4, "57.00", 23, "av_0.1", 1, 1, 2, 2],  # it left at 56 s: unmatched
+    [1, "2.00", 20, "av_0.0", 2, 1, 1, 1],                             # at 20 m: right
+    [2, "5.00", 21, "av_1.0", 1, 1, "highway_0_0", "highway_0_0"],    # at 30 m: straight, lane ids
+    [2, "5.00", 20, "av_0.0", 2, 1, 1, 0],                             # at 50 m: right, the change
+    [3, "11.00", 23, "av_0.1", 0, 0, 2, 2],                            # at 50 m: left, dropped
+    [3, "11.00", 22, "av_1.1", 2, 1, 0, 0],                            # at 70 m: right
+    [4, "23.00", 22, "av_1.1", 1, 1, ":highway_1_1_0", ":highway_1_1_0"],  # 190 m, in the junction
+    [5, "25.00", 20, "av_0.0", 1, 1, "off_ramp_0_0", "off_ramp_0_0"],  # on the ramp: unmatched
+    [6, "57.00", 23, "av_0.1", 1, 1, 2, -1],  # it left at 56 s: unmatched
 ]
 
 
-def write_actions(path, rows=ACTION_ROWS, header=ACTION_HEADER):
+def write_actions(path, rows=ACTION_ROWS, header=ACTION_HEADER, delay=0.0):
+    """`delay`: the clock of the rows runs that much ahead of the FCD (grl-train's: one step)."""
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(header)
-        w.writerows(rows)
+        w.writerows([r[:1] + [f"{float(r[1]) + delay:.2f}"] + r[2:] for r in rows] if delay else rows)
 
 
-def write_episode(folder, actions=True, collisions=False):
+def write_episode(folder, actions=True, collisions=False, delay=0.0):
     os.makedirs(folder)
     with open(os.path.join(folder, "fcd.xml"), "w") as f:
         f.write(fcd_xml())
     if actions:
-        write_actions(os.path.join(folder, "actions.csv"))
+        write_actions(os.path.join(folder, "actions.csv"), delay=delay)
     if collisions:  # SUMO with collision.action warn reports the collision on every step it lasts
         with open(os.path.join(folder, "collisions.xml"), "w") as f:
             f.write('<?xml version="1.0" encoding="UTF-8"?>\n<collisions>\n')
@@ -167,14 +170,25 @@ def check_episode_folder(script, tmp):
                          "actions": os.path.join(tmp, "pictures", "one-actions.png")}, ep["png"]
     for p in ep["png"].values():
         check_png(p)
-    a = ep["actions"]
-    assert {k: a[k] for k in ("total", "left", "straight", "right", "dropped", "unmatched")} == \
-        {"total": 7, "left": 1, "straight": 4, "right": 2, "dropped": 1, "unmatched": 2}, a
+    check_actions(ep["actions"], 0.0)
+    # The same requests with a clock one step ahead of the FCD, as grl-train writes them: the
+    # lane change at 6 s tells the shift, and every request lands where it did.
+    late = os.path.join(tmp, "late")
+    write_episode(late, delay=DT)
+    r = run(script, late, "--summary")
+    assert r.returncode == 0, r
+    [ep] = json.loads(r.stdout)["episodes"]
+    check_actions(ep["actions"], -DT)
+
+
+def check_actions(a, shift):
+    assert {k: a[k] for k in ("total", "left", "straight", "right", "dropped", "unmatched", "time_shift")} == \
+        {"total": 8, "left": 1, "straight": 4, "right": 3, "dropped": 1, "unmatched": 2, "time_shift": shift}, a
     assert a["dropped_by_action"] == {"left": 1, "straight": 0, "right": 0}, a
     assert a["by_bin"] == [
         {"from": 0.0, "to": 25.0, "left": 0, "straight": 0, "right": 1, "dropped": 0},
         {"from": 25.0, "to": 50.0, "left": 0, "straight": 1, "right": 0, "dropped": 0},
-        {"from": 50.0, "to": 75.0, "left": 1, "straight": 0, "right": 1, "dropped": 1},
+        {"from": 50.0, "to": 75.0, "left": 1, "straight": 0, "right": 2, "dropped": 1},
         {"from": 175.0, "to": 200.0, "left": 0, "straight": 1, "right": 0, "dropped": 0}], a["by_bin"]
 
 
@@ -194,7 +208,7 @@ def check_run_folder(script, tmp):
                              "actions": prefix + "-episode-1-actions.png"}, eps[0]["png"]
     assert eps[1]["png"] == {"spacetime": prefix + "-episode-2-spacetime.png"}, eps[1]["png"]
     assert eps[1]["actions"] is None and eps[1]["collisions"] == 1, eps[1]
-    assert eps[0]["collisions"] is None and eps[0]["actions"]["total"] == 7, eps[0]
+    assert eps[0]["collisions"] is None and eps[0]["actions"]["total"] == 8, eps[0]
     for e in eps:
         for p in e["png"].values():
             check_png(p)
