@@ -4,7 +4,8 @@
 // asked for, what became of it, and the lane before and after the step.
 //
 //   step,time,slot,vehicle,requested,applied,lane_before,lane_after
-//   step: agent step from 1; time: SUMO's clock (s) when the action was taken; requested:
+//   step: agent step from 1; time: the fcd.xml timestep (s) of the state the action was
+//   chosen in; requested:
 //   0 left, 1 straight, 2 right; applied: 0 when the safety filter (rl_safe) dropped the lane
 //   change, else 1 (a straight action, or a change that went to SUMO); lanes: 0 = rightmost,
 //   lane_after -1 when the vehicle left the highway in that step.
@@ -30,7 +31,9 @@ class ActionRecorder {
 
   void before_step(const Env& env, const typename Env::actions_type& a) {
     ++step_;
-    time_ = env.simulation_time();
+    // SUMO's clock already reads the next step here; one step back is the FCD timestep that
+    // shows the state the action was chosen in.
+    time_ = env.simulation_time() - env.config().step_length;
     const auto& slots = env.slots();
     for (int n = Env::num_hv; n < Env::num_nodes; ++n) {
       const auto s = static_cast<std::size_t>(n);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <map>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,23 @@ fs::path trained_run(const fs::path& dir) {
                                    "--quiet"});
   REQUIRE_MESSAGE(r.status == 0, r.output);
   return dir / "run";
+}
+
+/// (time, vehicle) -> lane id of every vehicle in an fcd.xml (SUMO writes one element a line).
+std::map<std::pair<std::string, std::string>, std::string> fcd_lanes(const std::string& fcd) {
+  std::map<std::pair<std::string, std::string>, std::string> lanes;
+  auto attr = [](const std::string& line, const std::string& name) {
+    const auto at = line.find(" " + name + "=\"");
+    if (at == std::string::npos) return std::string();
+    const auto begin = at + name.size() + 3;
+    return line.substr(begin, line.find('"', begin) - begin);
+  };
+  std::string time;
+  for (const auto& line : lines_of(fcd)) {
+    if (line.find("<timestep ") != std::string::npos) time = attr(line, "time");
+    if (line.find("<vehicle ") != std::string::npos) lanes[{time, attr(line, "id")}] = attr(line, "lane");
+  }
+  return lanes;
 }
 
 }  // namespace
@@ -96,7 +114,8 @@ TEST_CASE("--trajectories writes SUMO's FCD output and the actions of every pres
     REQUIRE(lines.size() > 1);
     CHECK(lines[0] == "step,time,slot,vehicle,requested,applied,lane_before,lane_after");
     const auto test = split(lines_of(slurp(dir / "eval" / "test.csv")).at(static_cast<std::size_t>(e)));
-    long dropped = 0, last_step = 0;
+    long dropped = 0, last_step = 0, on_normal_lanes = 0;
+    const auto lanes = fcd_lanes(fcd);
     for (std::size_t i = 1; i < lines.size(); ++i) {
       const auto cells = split(lines[i]);
       REQUIRE(cells.size() == 8);
@@ -108,7 +127,15 @@ TEST_CASE("--trajectories writes SUMO's FCD output and the actions of every pres
       const int before = std::stoi(cells[6]), after = std::stoi(cells[7]);
       CHECK((after == -1 || (after >= 0 && after <= 2)));
       CHECK((before >= 0 && before <= 2));
+      // The row's time is the FCD timestep of the state the action was chosen in.
+      const auto it = lanes.find({cells[1], cells[3]});
+      REQUIRE_MESSAGE(it != lanes.end(), "no FCD entry for " << cells[3] << " at " << cells[1]);
+      if (it->second.rfind(":", 0) != 0) {  // inside a junction the lane index is the last edge's
+        ++on_normal_lanes;
+        CHECK(it->second.substr(it->second.rfind('_') + 1) == cells[6]);
+      }
     }
+    CHECK(on_normal_lanes > 0);
     CHECK(last_step == std::stol(test[8]));      // one block of rows per agent step
     CHECK(dropped == std::stol(test[15]));       // the dropped rows are the blocked commands
   }
