@@ -23,19 +23,19 @@ Outcome run_with(const std::string& name, const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("a number beyond double range exits 2 (json out_of_range 406 used to escape: abort, status 134)") {
+TEST_CASE("a number beyond double range exits 2, naming the document") {
   const Outcome r = run_with("finding_overflow", R"({"gamma": 1e400})");
   CHECK_MESSAGE(r.status == 2, r.output);
   CHECK(r.output.find("1e400") != std::string::npos);
 }
 
-TEST_CASE("an integer key given 2^63 as a float exits 2 (the cast to int64 used to be undefined)") {
+TEST_CASE("an integer key given 2^63 as a float exits 2 with the key and range") {
   const Outcome r = run_with("finding_cast", R"({"seed": 9223372036854775808.0})");
   CHECK_MESSAGE(r.status == 2, r.output);
   CHECK(r.output.find("'seed'") != std::string::npos);
 }
 
-TEST_CASE("deeply nested JSON exits 2 (the error message's dump() used to overflow the stack: SIGSEGV)") {
+TEST_CASE("deeply nested JSON exits 2 before anything recursive touches it") {
   const std::string deep = std::string(200000, '[') + std::string(200000, ']');
   const Outcome top = run_with("finding_deep_top", deep);
   CHECK_MESSAGE(top.status == 2, top.output.substr(0, 300));
