@@ -20,5 +20,6 @@
 #include <grl/io/checkpoint.hpp>
 #include <grl/io/files.hpp>
 #include <grl/io/hash.hpp>
+#include <grl/io/npz.hpp>
 #include <grl/rl/agent_checkpoint.hpp>
 #include <grl/env/leader_lane_env.hpp>
