@@ -8,8 +8,12 @@ if(TARGET nlohmann_json::nlohmann_json)
   grl_add_doctest(train_config SOURCES test_config.cpp
     LIBS nlohmann_json::nlohmann_json LABELS train)
   target_include_directories(train_config PRIVATE ${PROJECT_SOURCE_DIR}/examples/grl-train)
+  # --export's arrays (network_arrays.hpp is free of libsumo, like the configuration).
+  grl_add_doctest(train_network_arrays SOURCES test_network_arrays.cpp
+    LIBS nlohmann_json::nlohmann_json LABELS train)
+  target_include_directories(train_network_arrays PRIVATE ${PROJECT_SOURCE_DIR}/examples/grl-train)
 else()
-  grl_missing("train_config is not built: it needs nlohmann_json 3 (nlohmann_jsonConfig.cmake, Debian package nlohmann-json3-dev)")
+  grl_missing("train_config and train_network_arrays are not built: they need nlohmann_json 3 (nlohmann_jsonConfig.cmake, Debian package nlohmann-json3-dev)")
 endif()
 
 # scripts/sweep with a stand-in grl-train (the grid, skipping, resuming, failures).
