@@ -7,6 +7,7 @@
 // 2 a bad command line or configuration (nothing written then), 3 an unusable checkpoint.
 
 #include "config.hpp"
+#include "export_npz.hpp"
 #include "run.hpp"
 
 #include <grl/io/binary.hpp>
@@ -106,6 +107,15 @@ int main(int argc, char** argv) {
   app.add_flag("--print-config", print_config, "Print the effective configuration as JSON and exit");
   app.add_flag("--quiet", quiet, "No progress output");
   app.add_flag("--force", force, "Start afresh in an --out that already holds a run");
+  // ---- --export CHECKPOINT --npz FILE: the trained network as NumPy arrays (export_npz.hpp)
+  std::string export_checkpoint, export_npz_path;
+  auto* o_export = app.add_option("--export", export_checkpoint,
+                                  "Write the online network of this checkpoint (its run's config.json names "
+                                  "the agent) as a NumPy .npz to --npz, then exit (PyTorch: scripts/load_npz_torch.py)");
+  auto* o_npz = app.add_option("--npz", export_npz_path, "The .npz file --export writes");
+  o_export->needs(o_npz);
+  o_npz->needs(o_export);
+  // ---- end of --export
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -114,6 +124,7 @@ int main(int argc, char** argv) {
     app.exit(e);
     return 2;
   }
+  if (*o_export) return run_export(app, export_checkpoint, export_npz_path, quiet);  // nothing else runs
 
   RunOptions opts;
   opts.out = out_dir;
