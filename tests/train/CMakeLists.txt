@@ -44,6 +44,20 @@ if(NOT _grl_train_missing)
     GRL_TEST_COMPILER_ID="${CMAKE_CXX_COMPILER_ID}"
     GRL_TEST_COMPILER_VERSION="${CMAKE_CXX_COMPILER_VERSION}"
     GRL_TEST_MARCH_NATIVE=$<BOOL:${GRL_NATIVE}>)
+  # grl-train --export's .npz read back with NumPy and rebuilt in PyTorch by
+  # scripts/load_npz_torch.py (/usr/bin/python3 with Debian's python3-numpy and python3-torch).
+  execute_process(COMMAND /usr/bin/python3 -c "import numpy, torch"
+    RESULT_VARIABLE _grl_no_torch OUTPUT_QUIET ERROR_QUIET)
+  if(_grl_no_torch EQUAL 0)
+    foreach(_case round_trip bad_input)
+      add_test(NAME train:npz_export_${_case}
+        COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_npz_export.py
+                $<TARGET_FILE:grl-train> ${PROJECT_SOURCE_DIR}/scripts/load_npz_torch.py ${_case})
+      set_tests_properties(train:npz_export_${_case} PROPERTIES LABELS train)
+    endforeach()
+  else()
+    grl_missing("train:npz_export_* are not registered: /usr/bin/python3 lacks numpy or torch (Debian packages python3-numpy, python3-torch)")
+  endif()
 else()
   grl_missing("train_cli and train_end_to_end are not built: grl-train needs ${_grl_train_missing}")
 endif()
