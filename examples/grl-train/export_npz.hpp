@@ -48,10 +48,13 @@
 namespace grl::train {
 
 /// The whole --export: reads the checkpoint and its run's config.json, writes `npz`.
-/// Errors: io::CheckpointError (exit 3) for an unreadable checkpoint or one of another
-/// network or agent; ConfigError (2) for the run's config.json; UsageError (2) for a baseline
-/// run, which has no network; std::runtime_error (1) when `npz` cannot be written.
+/// Errors: ConfigError (exit 2) for a missing checkpoint file or the run's config.json;
+/// UsageError (2) for a baseline run, which has no network; io::CheckpointError (3) for an
+/// unreadable checkpoint or one of another network or agent; std::runtime_error (1) when
+/// `npz` cannot be written.
 inline void export_npz(const std::filesystem::path& checkpoint, const std::filesystem::path& npz, bool quiet) {
+  if (!std::filesystem::is_regular_file(checkpoint))  // as --eval: a missing file is a bad command line
+    throw ConfigError("export", "--export '" + checkpoint.string() + "': no such checkpoint file");
   const auto reader = io::CheckpointReader::from_file(checkpoint);
   const std::filesystem::path config_path = checkpoint.parent_path() / "config.json";
   TrainConfig cfg;
@@ -121,8 +124,9 @@ inline void export_npz(const std::filesystem::path& checkpoint, const std::files
 }
 
 /// grl-train --export CHECKPOINT --npz FILE [--quiet]: any other option is refused, and an
-/// error ends with main.cpp's exit statuses (1 the file cannot be written, 2 a bad command
-/// line, the run's config.json or a baseline run, 3 an unusable checkpoint). Returns the status.
+/// error ends with main.cpp's exit statuses (1 the file cannot be written; 2 a bad command
+/// line, a missing checkpoint file, the run's config.json or a baseline run; 3 an unusable
+/// checkpoint). Returns the status.
 inline int run_export(const CLI::App& app, const std::string& checkpoint, const std::string& npz, bool quiet) {
   for (const CLI::Option* o : app.get_options()) {
     const std::string name = o->get_name();

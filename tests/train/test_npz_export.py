@@ -13,8 +13,9 @@ PyTorch's Out x In), meta.json's fields; a second export is byte-identical. Then
 scripts/load_npz_torch.py rebuilds each network and matches grl's Q on the example batch, and
 fails (exit 1) on a file with one weight changed.
 
-bad_input: a missing checkpoint (exit 3, the file named), a baseline run's checkpoint (2), a
-checkpoint of another shape or another agent than its config.json says (3), no config.json
+bad_input: a missing checkpoint (exit 2, the file named, as --eval), a truncated one (3), a
+baseline run's checkpoint (2), a checkpoint of another shape or another agent than its
+config.json says (3), no config.json
 beside the checkpoint (2), an --npz that cannot be written (1, the path named, nothing left
 behind), --export without --npz or with a training option (2); load_npz_torch.py on a file
 that is not an export or does not exist (2).
@@ -238,7 +239,12 @@ def bad_input(tmp):
     npz = os.path.join(tmp, "out.npz")
 
     missing = os.path.join(tmp, "nowhere", "checkpoint.grl")
-    refused(export(missing, npz), 3, missing)
+    refused(export(missing, npz), 2, missing, "no such checkpoint file")  # as --eval
+    damaged = os.path.join(tmp, "damaged")
+    shutil.copytree(dqn, damaged)
+    with open(os.path.join(damaged, "checkpoint.grl"), "r+b") as f:
+        f.truncate(100)
+    refused(export(os.path.join(damaged, "checkpoint.grl"), npz), 3, "truncated")
     assert not os.path.exists(npz)
 
     rule = train(tmp, "rule", "--algo", "rule")
