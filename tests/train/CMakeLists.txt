@@ -8,8 +8,12 @@ if(TARGET nlohmann_json::nlohmann_json)
   grl_add_doctest(train_config SOURCES test_config.cpp
     LIBS nlohmann_json::nlohmann_json LABELS train)
   target_include_directories(train_config PRIVATE ${PROJECT_SOURCE_DIR}/examples/grl-train)
+  # --export's arrays (network_arrays.hpp is free of libsumo, like the configuration).
+  grl_add_doctest(train_network_arrays SOURCES test_network_arrays.cpp
+    LIBS nlohmann_json::nlohmann_json LABELS train)
+  target_include_directories(train_network_arrays PRIVATE ${PROJECT_SOURCE_DIR}/examples/grl-train)
 else()
-  grl_missing("train_config is not built: it needs nlohmann_json 3 (nlohmann_jsonConfig.cmake, Debian package nlohmann-json3-dev)")
+  grl_missing("train_config and train_network_arrays are not built: they need nlohmann_json 3 (nlohmann_jsonConfig.cmake, Debian package nlohmann-json3-dev)")
 endif()
 
 # scripts/sweep with a stand-in grl-train (the grid, skipping, resuming, failures).
@@ -40,6 +44,20 @@ if(NOT _grl_train_missing)
     GRL_TEST_COMPILER_ID="${CMAKE_CXX_COMPILER_ID}"
     GRL_TEST_COMPILER_VERSION="${CMAKE_CXX_COMPILER_VERSION}"
     GRL_TEST_MARCH_NATIVE=$<BOOL:${GRL_NATIVE}>)
+  # grl-train --export's .npz read back with NumPy and rebuilt in PyTorch by
+  # scripts/load_npz_torch.py (/usr/bin/python3 with Debian's python3-numpy and python3-torch).
+  execute_process(COMMAND /usr/bin/python3 -c "import numpy, torch"
+    RESULT_VARIABLE _grl_no_torch OUTPUT_QUIET ERROR_QUIET)
+  if(_grl_no_torch EQUAL 0)
+    foreach(_case round_trip bad_input)
+      add_test(NAME train:npz_export_${_case}
+        COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_npz_export.py
+                $<TARGET_FILE:grl-train> ${PROJECT_SOURCE_DIR}/scripts/load_npz_torch.py ${_case})
+      set_tests_properties(train:npz_export_${_case} PROPERTIES LABELS train)
+    endforeach()
+  else()
+    grl_missing("train:npz_export_* are not registered: /usr/bin/python3 lacks numpy or torch (Debian packages python3-numpy, python3-torch)")
+  endif()
 else()
   grl_missing("train_cli and train_end_to_end are not built: grl-train needs ${_grl_train_missing}")
 endif()
