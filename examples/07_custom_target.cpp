@@ -71,7 +71,7 @@ int main() {
   // agent_rewards empty: every slot's target uses its graph's shared reward.
   const grl::TdBatch<float> td{.graphs = 1, .nodes = 2, .actions = actions, .rewards = rewards,
                                .agent_rewards = {}, .done = done, .mask = mask,
-                               .next_mask = next_mask, .gamma = 0.9f};
+                               .next_mask = next_mask, .gamma = 0.9f, .discounts = {}};
   std::vector<float> y(2);
   grl::compute_targets<MyTarget>(q_next_target, q_next_online, td, std::span<float>(y));
   std::printf("targets: slot 0 %.4f (by hand 0.5 + 0.9 * 1.1 = 1.49), slot 1 %.4f (left: 0.5)\n",

@@ -99,3 +99,20 @@ TEST_CASE_TEMPLATE("act, observe and update allocate nothing in steady state", A
   const SlotRewards per_slot = SlotRewards::LinSpaced(Env::num_nodes, -1.0, 1.0);
   CHECK(steady_allocations(agent, env, s, episode, 30, true, &per_slot) == 0);  // the per-slot path
 }
+
+// n-step returns: the replay's walks use storage on the stack and in the preallocated sample.
+TEST_CASE_TEMPLATE("n-step returns allocate nothing in steady state", Agent, grl::d3qn) {
+  grl::AgentParameters p = warm_parameters();
+  p.n_step = 3;
+  Agent agent(p);
+  Env env;
+  std::uint64_t episode = 1;
+  auto s = env.reset(episode);
+  steady_allocations(agent, env, s, episode, 100, false);
+  REQUIRE(agent.replay().stored_states() == 80);
+  const auto updates = agent.updates();
+  CHECK(steady_allocations(agent, env, s, episode, 30, true) == 0);
+  CHECK(agent.updates() - updates >= 10);
+  const SlotRewards per_slot = SlotRewards::LinSpaced(Env::num_nodes, -1.0, 1.0);
+  CHECK(steady_allocations(agent, env, s, episode, 30, true, &per_slot) == 0);
+}

@@ -49,9 +49,10 @@ TEST_CASE("the table lists every tunable field once") {
   KeyCollector c;
   const grl::AgentParameters p;
   for_each_field(p, c);
-  CHECK(c.keys.size() == 18);
+  CHECK(c.keys.size() == 19);
   for (const char* k : {"learning_rate", "gamma", "batch_size", "replay_capacity", "replay_start_size",
-                        "target_update_tau", "epsilon", "epsilon_end", "loss", "exploration"})
+                        "target_update_tau", "epsilon", "epsilon_end", "loss", "exploration",
+                        "n_step"})
     CHECK_MESSAGE(c.keys.count(k) == 1, k);
 }
 
@@ -80,6 +81,12 @@ TEST_CASE("each field outside its range is named with its value and range") {
   p = {};
   p.learning_rate = std::numeric_limits<double>::quiet_NaN();
   CHECK(rejected_key(p) == "learning_rate");
+  p = {};
+  p.n_step = 0;
+  CHECK_THROWS_WITH_AS(grl::validate(p), "AgentParameters: n_step = 0; expected an integer in [1, 100]",
+                       grl::ParameterError);
+  p.n_step = 101;
+  CHECK(rejected_key(p) == "n_step");
   p = {};
   p.loss = static_cast<grl::LossKind>(7);
   CHECK_THROWS_WITH_AS(grl::validate(p), doctest::Contains("expected one of squared, huber"), grl::ParameterError);

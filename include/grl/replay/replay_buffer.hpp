@@ -9,6 +9,15 @@
 // a push that opens a new chunk allocates, every other push does not, and once the ring is
 // full nothing allocates again. Sampling is uniform over the stored transitions and writes
 // into a caller-owned, preallocated ReplaySample.
+//
+// n-step returns are formed at sample time by walking forward through the stored entries of
+// the transition's episode (docs/semantics.md): per slot i, G_i = Σ_{k<m} γ^k r_{t+k,i} and a
+// bootstrap from s_{t+m} with γ^m, where m ≤ n stops early at `done` (no bootstrap), at the
+// last stored state of the episode (truncation, or an episode still running: bootstrap from
+// it), and for slot i alone when its AV leaves (mask_i(s_{t+k+1}) = 0: no bootstrap). The walk
+// follows the has-next links: a state carries one only when the next stored entry is its
+// successor in the same episode, and the newest entry never carries one, so a walk can cross
+// neither an episode's end nor the ring's write position.
 
 #include <grl/graph/observation.hpp>
 #include <grl/nn/random.hpp>
@@ -26,9 +35,18 @@
 
 namespace grl {
 
+/// How a sampled transition's return is formed: over up to `n` steps with discount `gamma`
+/// (n = 1: the stored one-step transition; gamma is then not used).
+struct NStep {
+  int n = 1;
+  double gamma = 1.0;
+};
+
 /// Preallocated output of ReplayBuffer::sample: `size()` transitions (s, a, r, s', done);
 /// `agent_rewards[i]` holds each slot's reward (the shared r in every slot when the
-/// transition was pushed with one reward for all).
+/// transition was pushed with one reward for all). With n-step returns r is the discounted
+/// return G over the walk, s' the state it bootstraps from, and `bootstrap_steps` says per
+/// slot over how many steps (γ^m) it bootstraps.
 template <int N, int F, class Scalar = float>
 struct ReplaySample {
   using observation_type = GraphObservation<N, F, Scalar>;
@@ -36,7 +54,7 @@ struct ReplaySample {
   explicit ReplaySample(int max_batch)
       : states(check(max_batch)), next_states(max_batch), actions(max_batch),
         rewards(max_batch), agent_rewards(max_batch), done(max_batch), indices(max_batch),
-        size_(max_batch) {}
+        bootstrap_steps(max_batch), size_(max_batch) {}
 
   int size() const { return size_; }
   int max_size() const { return static_cast<int>(states.size()); }
@@ -54,7 +72,10 @@ struct ReplaySample {
   std::vector<Scalar> rewards;
   std::vector<Eigen::Array<Scalar, N, 1>> agent_rewards;
   std::vector<std::uint8_t> done;  ///< 1: s' is terminal (truncation is not)
-  std::vector<std::int64_t> indices;
+  std::vector<std::int64_t> indices;  ///< ring positions of the transitions (their s)
+  /// Per slot: m, the steps between s and the s' it bootstraps from (its target adds
+  /// γ^m · Q(s')); 0: no bootstrap (absent in s, its AV left before s', or s' terminal).
+  std::vector<std::array<std::uint8_t, N>> bootstrap_steps;
 
  private:
   static std::size_t check(int max_batch) {
@@ -172,20 +193,79 @@ class ReplayBuffer {
     return total;
   }
 
-  /// Fills out.size() transitions drawn uniformly (with replacement) from the buffer.
-  void sample(Rng& rng, sample_type& out) const {
+  /// Fills out.size() transitions drawn uniformly (with replacement) from the buffer, with
+  /// returns over up to `steps.n` steps (the one-step transitions by default).
+  void sample(Rng& rng, sample_type& out, const NStep& steps = {}) const {
     if (transitions_ == 0) throw std::logic_error("ReplayBuffer::sample: the buffer is empty");
-    for (int i = 0; i < out.size(); ++i) {
-      // Rejection over stored states: uniform over those carrying a transition; at most
-      // one state per episode is rejected, so the expected number of draws is < 2.
-      std::int64_t p;
-      do {
-        p = static_cast<std::int64_t>(rng.below(static_cast<std::uint64_t>(stored_)));
-      } while ((entry(p).flags & flag_has_next) == 0);
-      out.indices[i] = p;
-      load(p, out.states[i], out.next_states[i], out.actions[i], out.rewards[i], out.done[i]);
-      load_agent_rewards(p, out.agent_rewards[i]);
+    for (int i = 0; i < out.size(); ++i) load_sample(draw(rng), out, i, steps);
+  }
+
+  /// A ring position drawn uniformly among those carrying a transition (the buffer must not
+  /// be empty). Rejection over stored states: at most one state per episode is rejected, so
+  /// the expected number of draws is < 2.
+  std::int64_t draw(Rng& rng) const {
+    std::int64_t p;
+    do {
+      p = static_cast<std::int64_t>(rng.below(static_cast<std::uint64_t>(stored_)));
+    } while ((entry(p).flags & flag_has_next) == 0);
+    return p;
+  }
+
+  /// Writes the transition at ring position p into row i of `out`, with its return over up to
+  /// `steps.n` steps (see the header comment; n = 1 is the stored transition as it is). Also
+  /// sets out.indices[i] = p.
+  void load_sample(std::int64_t p, sample_type& out, int i, const NStep& steps = {}) const {
+    if (!has_transition(p)) {
+      throw std::out_of_range("ReplayBuffer::load_sample: position " + std::to_string(p) + " holds no transition");
     }
+    if (steps.n < 1 || steps.n > 255) {
+      throw std::invalid_argument("ReplayBuffer::load_sample: n = " + std::to_string(steps.n) + ", expected 1..255");
+    }
+    const auto row = static_cast<std::size_t>(i);
+    const Entry& first = entry(p);
+    unpack(first, out.states[row]);
+    for (int n = 0; n < N; ++n) out.actions[row](n) = first.actions[static_cast<std::size_t>(n)];
+    // Returns in double, rounded once to Scalar: for n = 1 they are the stored rewards.
+    double shared = first.reward;
+    std::array<double, N> g;
+    std::array<bool, N> follows;  // slot present in s and in every state of the walk so far
+    for (int n = 0; n < N; ++n) {
+      g[static_cast<std::size_t>(n)] = reward_of(first, n);
+      follows[static_cast<std::size_t>(n)] = mask_bit(first, n);
+    }
+    double discount = 1.0;
+    std::int64_t at = p;  // the walk's current state s_{t+m−1}; its transition is consumed
+    int m = 0;
+    bool done = false;
+    for (;;) {
+      ++m;
+      const Entry& from = entry(at);
+      const Entry& next = entry((at + 1) % capacity_);  // s_{t+m}
+      if ((from.flags & flag_done) != 0) {
+        done = true;
+        break;
+      }
+      for (int n = 0; n < N; ++n) {
+        if (follows[static_cast<std::size_t>(n)] && !mask_bit(next, n)) follows[static_cast<std::size_t>(n)] = false;
+      }
+      // Stops at n steps, or at the episode's last stored state (no transition leaves it).
+      if (m == steps.n || (next.flags & flag_has_next) == 0) break;
+      at = (at + 1) % capacity_;
+      discount *= steps.gamma;
+      shared += discount * next.reward;
+      for (int n = 0; n < N; ++n) {
+        if (follows[static_cast<std::size_t>(n)]) g[static_cast<std::size_t>(n)] += discount * reward_of(next, n);
+      }
+    }
+    unpack(entry((at + 1) % capacity_), out.next_states[row]);
+    out.rewards[row] = static_cast<Scalar>(shared);
+    for (int n = 0; n < N; ++n) {
+      out.agent_rewards[row](n) = static_cast<Scalar>(g[static_cast<std::size_t>(n)]);
+      out.bootstrap_steps[row][static_cast<std::size_t>(n)] =
+          !done && follows[static_cast<std::size_t>(n)] ? static_cast<std::uint8_t>(m) : 0;
+    }
+    out.done[row] = done ? 1 : 0;
+    out.indices[row] = p;
   }
 
   /// The per-slot rewards of the transition at p (each slot the shared reward when it was
@@ -298,6 +378,15 @@ class ReplayBuffer {
   static constexpr std::uint8_t flag_has_next = 1;
   static constexpr std::uint8_t flag_done = 2;
   static constexpr std::uint8_t flag_agent_rewards = 4;
+
+  static bool mask_bit(const Entry& e, int n) {
+    return ((e.mask[static_cast<std::size_t>(n >> 6)] >> (n & 63)) & 1U) != 0;
+  }
+  /// Slot n's reward of the transition leaving e (the shared one unless stored per slot).
+  static double reward_of(const Entry& e, int n) {
+    return (e.flags & flag_agent_rewards) != 0 ? static_cast<double>(e.agent_rewards[static_cast<std::size_t>(n)])
+                                               : e.reward;
+  }
 
   std::int64_t newest() const { return (write_ + capacity_ - 1) % capacity_; }
 

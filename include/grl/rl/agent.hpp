@@ -1,7 +1,8 @@
 #pragma once
 // The DQN-family agent: one Q-network shared by all AV slots (the paper's parameter
-// sharing), a forward-only target network, a target rule, a loss, Adam, replay and
-// exploration, all chosen at compile time and configured by AgentParameters.
+// sharing), a forward-only target network, a target rule, a loss, Adam, replay (with
+// one-step or n-step returns) and exploration, all chosen at compile time and configured by
+// AgentParameters.
 //
 // Protocol per environment step: a = act(s); (r, done, truncated) = env.step(a);
 // observe(s, a, r, s', result). observe() stores the transition, runs an update every
@@ -12,7 +13,8 @@
 // allocate nothing once constructed (tests/rl/test_agent_nomalloc.cpp).
 //
 // References: DQN, Mnih et al. 2015; Double DQN, van Hasselt et al. 2016; Dueling, Wang et
-// al. 2016 (the head lives in the network); GRL for mixed traffic, Liu et al. (the paper).
+// al. 2016 (the head lives in the network); n-step returns, Sutton 1988 (as in Rainbow,
+// Hessel et al. 2018); GRL for mixed traffic, Liu et al. (the paper).
 
 #include <grl/env/environment.hpp>
 #include <grl/graph/observation.hpp>
@@ -117,6 +119,17 @@ class Agent {
     td_agent_rewards_.assign(rows, scalar_type(0));
     td_rewards_.assign(static_cast<std::size_t>(p.batch_size), scalar_type(0));
     td_done_.assign(static_cast<std::size_t>(p.batch_size), 0);
+    if (p.n_step > 1) {
+      td_discounts_.assign(rows, scalar_type(0));
+      // discount_for_steps_[m] = γ^m (in double, as the replay discounts the rewards), and 0
+      // for m = 0: no bootstrap.
+      discount_for_steps_.assign(static_cast<std::size_t>(p.n_step) + 1, scalar_type(0));
+      double g = 1.0;
+      for (std::size_t m = 1; m < discount_for_steps_.size(); ++m) {
+        g *= p.gamma;
+        discount_for_steps_[m] = static_cast<scalar_type>(g);
+      }
+    }
   }
 
   /// One action per slot (slots with mask 0 get 1, "straight", and are ignored). explore =
@@ -166,7 +179,8 @@ class Agent {
   double update() {
     const int b = static_cast<int>(params_.batch_size);
     const Eigen::Index rows = static_cast<Eigen::Index>(b) * num_nodes;
-    replay_.sample(rng_, sample_);
+    const NStep n_step{static_cast<int>(params_.n_step), params_.gamma};
+    replay_.sample(rng_, sample_, n_step);
     for (int i = 0; i < b; ++i) {
       batch_s_.set_graph(i, sample_.states[i]);
       batch_next_.set_graph(i, sample_.next_states[i]);
@@ -176,6 +190,9 @@ class Agent {
         td_mask_[r] = sample_.states[i].mask(n);
         td_next_mask_[r] = sample_.next_states[i].mask(n);
         td_agent_rewards_[r] = sample_.agent_rewards[i](n);
+        if (!td_discounts_.empty()) {
+          td_discounts_[r] = discount_for_steps_[sample_.bootstrap_steps[i][static_cast<std::size_t>(n)]];
+        }
       }
       td_rewards_[i] = sample_.rewards[i];
       td_done_[i] = sample_.done[i];
@@ -190,6 +207,7 @@ class Agent {
     td.mask = td_mask_;
     td.next_mask = td_next_mask_;
     td.gamma = static_cast<scalar_type>(params_.gamma);
+    td.discounts = td_discounts_;  // empty for one-step returns: γ
 
     // Q(s') of the online network first: the forward on s below overwrites its output, and
     // backward() needs that forward on s to be the last one.
@@ -288,6 +306,7 @@ class Agent {
   std::vector<std::int32_t> td_actions_;
   std::vector<std::uint8_t> td_mask_, td_next_mask_, td_done_;
   std::vector<scalar_type> td_targets_, td_rewards_, td_agent_rewards_;
+  std::vector<scalar_type> td_discounts_, discount_for_steps_;  // n-step only
 
   std::int64_t steps_ = 0;
   std::int64_t updates_ = 0;

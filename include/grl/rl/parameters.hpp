@@ -41,6 +41,10 @@ struct AgentParameters {
   /// reference's logged curves (docs/reference) show no loss before the 20000 random
   /// steps are over, so learning starts with the ε-greedy phase.
   std::int64_t replay_start_size = 20'000;
+  /// Returns over up to n steps (1: the one-step target of the paper), formed from the replay
+  /// at sample time; cut at done, at the episode's end and at an AV's exit (docs/semantics.md).
+  std::int64_t n_step = 1;
+
 
   // Schedule, counted in agent steps (one act per environment step).
   std::int64_t update_interval = 10;
@@ -79,6 +83,7 @@ void for_each_field(Params& p, Visitor&& v) {
   v.integer("batch_size", p.batch_size, IntRange{1, std::int64_t{1} << 20});
   v.integer("replay_capacity", p.replay_capacity, IntRange::at_least(2));  // a transition needs two states
   v.integer("replay_start_size", p.replay_start_size, IntRange::at_least(1));
+  v.integer("n_step", p.n_step, IntRange{1, 100});
   v.integer("update_interval", p.update_interval, IntRange::at_least(1));
   v.integer("target_update_interval", p.target_update_interval, IntRange::at_least(1));
   v.real("target_update_tau", p.target_update_tau, Range{0.0, 1.0, true, false});

@@ -9,6 +9,11 @@
 // bootstrap). Truncation (the horizon) is not `done`: it still bootstraps. r_b,i is the
 // graph's shared reward r_b unless a reward per slot is given (TdBatch::agent_rewards). The loss averages
 // over the slots present in s; dL/dQ is nonzero only at (present slot, taken action).
+//
+// n-step returns (TdBatch::discounts given): r_b,i is slot i's return G_i over its steps and
+// γ is replaced by the row's own discount d_i = γ^m_i, 0 where the return ended without a
+// bootstrap (the replay forms both, replay/replay_buffer.hpp):
+//   y_i = G_i + (1 − done_b) m'_i d_i · bootstrap_i.
 
 #include <grl/rl/parameters.hpp>
 
@@ -121,6 +126,9 @@ struct TdBatch {
   std::span<const std::uint8_t> mask;       ///< graphs*nodes: present in s
   std::span<const std::uint8_t> next_mask;  ///< graphs*nodes: present in s'
   Scalar gamma = Scalar(0.9);
+  /// graphs*nodes, or empty: each row's bootstrap discount used instead of γ (n-step: γ^m,
+  /// 0 for no bootstrap).
+  std::span<const Scalar> discounts;
 
   void check(Eigen::Index q_rows, int num_actions) const {
     const auto rows = static_cast<std::size_t>(graphs) * static_cast<std::size_t>(nodes);
@@ -128,13 +136,14 @@ struct TdBatch {
         mask.size() != rows || next_mask.size() != rows ||
         rewards.size() != static_cast<std::size_t>(graphs) ||
         (!agent_rewards.empty() && agent_rewards.size() != rows) ||
+        (!discounts.empty() && discounts.size() != rows) ||
         done.size() != static_cast<std::size_t>(graphs)) {
       throw std::invalid_argument(
           "TdBatch: sizes disagree: Q rows " + std::to_string(q_rows) + ", expected graphs*nodes = " +
           std::to_string(rows) + "; actions " + std::to_string(actions.size()) + ", masks " +
           std::to_string(mask.size()) + "/" + std::to_string(next_mask.size()) + ", rewards " +
           std::to_string(rewards.size()) + " (per slot " + std::to_string(agent_rewards.size()) +
-          "), done " + std::to_string(done.size()));
+          "), done " + std::to_string(done.size()) + ", discounts " + std::to_string(discounts.size()));
     }
     for (std::size_t r = 0; r < rows; ++r) {
       if (mask[r] != 0 && (actions[r] < 0 || actions[r] >= num_actions)) {
@@ -162,7 +171,11 @@ void compute_targets(const QMatrix& q_next_target, const QMatrix& q_next_online,
       }
       Scalar y = batch.agent_rewards.empty() ? batch.rewards[b] : batch.agent_rewards[r];
       if (continuing != Scalar(0) && batch.next_mask[r] != 0) {
-        y += batch.gamma * Rule::bootstrap(q_next_target.row(r), q_next_online.row(r));
+        if (batch.discounts.empty()) {
+          y += batch.gamma * Rule::bootstrap(q_next_target.row(r), q_next_online.row(r));
+        } else if (batch.discounts[r] != Scalar(0)) {
+          y += batch.discounts[r] * Rule::bootstrap(q_next_target.row(r), q_next_online.row(r));
+        }
       }
       targets[r] = y;
     }
