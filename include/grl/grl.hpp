@@ -16,7 +16,10 @@
 #include <grl/rl/agents.hpp>
 #include <grl/rl/episode.hpp>
 #include <grl/replay/replay_buffer.hpp>
+#include <grl/replay/sum_tree.hpp>
+#include <grl/replay/prioritized.hpp>
 #include <grl/replay/persist.hpp>
+#include <grl/rl/replay_policy.hpp>
 #include <grl/io/checkpoint.hpp>
 #include <grl/io/files.hpp>
 #include <grl/io/hash.hpp>

@@ -100,8 +100,12 @@ TEST_CASE_TEMPLATE("act, observe and update allocate nothing in steady state", A
   CHECK(steady_allocations(agent, env, s, episode, 30, true, &per_slot) == 0);  // the per-slot path
 }
 
-// n-step returns: the replay's walks use storage on the stack and in the preallocated sample.
-TEST_CASE_TEMPLATE("n-step returns allocate nothing in steady state", Agent, grl::d3qn) {
+// n-step returns and prioritized replay: the walks, the sum tree's sampling and its priority
+// updates run on storage sized at construction or grown during warm-up.
+using PerDQN = grl::DQNAgent<40, 8, 3, float, grl::ReferenceArchitecture, grl::PrioritizedReplay>;
+using PerD3QN = grl::D3QNAgent<40, 8, 3, float, grl::ReferenceArchitecture, grl::PrioritizedReplay>;
+TEST_CASE_TEMPLATE("n-step returns and prioritized replay allocate nothing in steady state", Agent, grl::d3qn, PerDQN,
+                   PerD3QN) {
   grl::AgentParameters p = warm_parameters();
   p.n_step = 3;
   Agent agent(p);

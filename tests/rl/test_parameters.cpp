@@ -49,10 +49,10 @@ TEST_CASE("the table lists every tunable field once") {
   KeyCollector c;
   const grl::AgentParameters p;
   for_each_field(p, c);
-  CHECK(c.keys.size() == 19);
+  CHECK(c.keys.size() == 23);
   for (const char* k : {"learning_rate", "gamma", "batch_size", "replay_capacity", "replay_start_size",
-                        "target_update_tau", "epsilon", "epsilon_end", "loss", "exploration",
-                        "n_step"})
+                        "target_update_tau", "epsilon", "epsilon_end", "loss", "exploration", "n_step",
+                        "priority_alpha", "priority_beta", "priority_beta_steps", "priority_epsilon"})
     CHECK_MESSAGE(c.keys.count(k) == 1, k);
 }
 
@@ -87,6 +87,20 @@ TEST_CASE("each field outside its range is named with its value and range") {
                        grl::ParameterError);
   p.n_step = 101;
   CHECK(rejected_key(p) == "n_step");
+  p = {};
+  p.priority_alpha = 1.5;
+  CHECK_THROWS_WITH_AS(grl::validate(p), "AgentParameters: priority_alpha = 1.5; expected a number in [0, 1]",
+                       grl::ParameterError);
+  p = {};
+  p.priority_beta = -0.1;
+  CHECK(rejected_key(p) == "priority_beta");
+  p = {};
+  p.priority_beta_steps = -1;
+  CHECK(rejected_key(p) == "priority_beta_steps");
+  p = {};
+  p.priority_epsilon = 0;
+  CHECK_THROWS_WITH_AS(grl::validate(p), "AgentParameters: priority_epsilon = 0; expected a number in (0, 1]",
+                       grl::ParameterError);
   p = {};
   p.loss = static_cast<grl::LossKind>(7);
   CHECK_THROWS_WITH_AS(grl::validate(p), doctest::Contains("expected one of squared, huber"), grl::ParameterError);

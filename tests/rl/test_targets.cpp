@@ -118,6 +118,30 @@ TEST_CASE("squared TD loss: mean over present AV slots, gradient only at the tak
   CHECK(dq.row(5).isZero());
 }
 
+TEST_CASE("importance weights scale each graph's loss terms and gradients; all 1 is the unweighted loss") {
+  Tiny t;
+  std::array<double, 6> y{0, 2.5, 1, 0, -2, 0};
+  // δ as above: graph 0 holds (0,1) −0.5 and (0,2) 2; graph 1 holds (1,1) 1. Weights 0.5, 1.
+  const std::array<double, 2> w{0.5, 1.0};
+  Q dq = Q::Constant(6, 3, 42.0);
+  const double loss = grl::td_loss(grl::SquaredLoss{}, t.q, std::span<const double>(y), t.batch(), dq,
+                                   std::span<const double>(w));
+  CHECK(loss == doctest::Approx((0.5 * 0.25 + 0.5 * 4.0 + 1.0 * 1.0) / 3));
+  CHECK(dq(1, 0) == doctest::Approx(0.5 * 2 * -0.5 / 3));
+  CHECK(dq(2, 1) == doctest::Approx(0.5 * 2 * 2.0 / 3));
+  CHECK(dq(4, 2) == doctest::Approx(2 * 1.0 / 3));
+  CHECK(dq.row(0).isZero());
+  const std::array<double, 2> ones{1.0, 1.0};
+  Q dq1(6, 3), dq0(6, 3);
+  CHECK(grl::td_loss(grl::SquaredLoss{}, t.q, std::span<const double>(y), t.batch(), dq1, std::span<const double>(ones)) ==
+        grl::td_loss(grl::SquaredLoss{}, t.q, std::span<const double>(y), t.batch(), dq0));
+  CHECK(dq1 == dq0);
+  const std::array<double, 3> wrong{1, 1, 1};
+  CHECK_THROWS_WITH_AS(grl::td_loss(grl::SquaredLoss{}, t.q, std::span<const double>(y), t.batch(), dq,
+                                    std::span<const double>(wrong)),
+                       doctest::Contains("3 weights, expected one per graph (2)"), std::invalid_argument);
+}
+
 TEST_CASE("Huber loss: quadratic inside κ, linear outside, clipped gradient") {
   Tiny t;
   std::array<double, 6> y{0, 2.5, 1, 0, -2, 0};

@@ -7,8 +7,9 @@
 //
 // Storage grows in chunks as entries arrive (nothing of the capacity is allocated up front);
 // a push that opens a new chunk allocates, every other push does not, and once the ring is
-// full nothing allocates again. Sampling is uniform over the stored transitions and writes
-// into a caller-owned, preallocated ReplaySample.
+// full nothing allocates again. Sampling is uniform over the stored transitions (or at
+// positions a prioritized sampler chose, replay/prioritized.hpp) and writes into a
+// caller-owned, preallocated ReplaySample.
 //
 // n-step returns are formed at sample time by walking forward through the stored entries of
 // the transition's episode (docs/semantics.md): per slot i, G_i = Σ_{k<m} γ^k r_{t+k,i} and a
@@ -54,7 +55,7 @@ struct ReplaySample {
   explicit ReplaySample(int max_batch)
       : states(check(max_batch)), next_states(max_batch), actions(max_batch),
         rewards(max_batch), agent_rewards(max_batch), done(max_batch), indices(max_batch),
-        bootstrap_steps(max_batch), size_(max_batch) {}
+        bootstrap_steps(max_batch), weights(max_batch, Scalar(1)), size_(max_batch) {}
 
   int size() const { return size_; }
   int max_size() const { return static_cast<int>(states.size()); }
@@ -76,6 +77,9 @@ struct ReplaySample {
   /// Per slot: m, the steps between s and the s' it bootstraps from (its target adds
   /// γ^m · Q(s')); 0: no bootstrap (absent in s, its AV left before s', or s' terminal).
   std::vector<std::array<std::uint8_t, N>> bootstrap_steps;
+  /// Importance-sampling weight of each transition in the loss: 1 unless a prioritized
+  /// sampler drew the batch.
+  std::vector<Scalar> weights;
 
  private:
   static std::size_t check(int max_batch) {
@@ -213,7 +217,7 @@ class ReplayBuffer {
 
   /// Writes the transition at ring position p into row i of `out`, with its return over up to
   /// `steps.n` steps (see the header comment; n = 1 is the stored transition as it is). Also
-  /// sets out.indices[i] = p.
+  /// sets out.indices[i] = p; out.weights is the sampler's and left as it is.
   void load_sample(std::int64_t p, sample_type& out, int i, const NStep& steps = {}) const {
     if (!has_transition(p)) {
       throw std::out_of_range("ReplayBuffer::load_sample: position " + std::to_string(p) + " holds no transition");
@@ -267,6 +271,12 @@ class ReplayBuffer {
     out.done[row] = done ? 1 : 0;
     out.indices[row] = p;
   }
+
+  /// Where the last push put its transition: the state before the newest (which is its s'
+  /// and carries none). Meaningful after a push.
+  std::int64_t last_pushed_position() const { return (write_ + 2 * capacity_ - 2) % capacity_; }
+  /// The newest stored state.
+  std::int64_t newest_position() const { return newest(); }
 
   /// The per-slot rewards of the transition at p (each slot the shared reward when it was
   /// pushed with one for all).

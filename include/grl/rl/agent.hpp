@@ -1,8 +1,8 @@
 #pragma once
 // The DQN-family agent: one Q-network shared by all AV slots (the paper's parameter
-// sharing), a forward-only target network, a target rule, a loss, Adam, replay (with
-// one-step or n-step returns) and exploration, all chosen at compile time and configured by
-// AgentParameters.
+// sharing), a forward-only target network, a target rule, a loss, Adam, replay (uniform or
+// prioritized, with one-step or n-step returns) and exploration, all chosen at compile time
+// and configured by AgentParameters.
 //
 // Protocol per environment step: a = act(s); (r, done, truncated) = env.step(a);
 // observe(s, a, r, s', result). observe() stores the transition, runs an update every
@@ -13,8 +13,9 @@
 // allocate nothing once constructed (tests/rl/test_agent_nomalloc.cpp).
 //
 // References: DQN, Mnih et al. 2015; Double DQN, van Hasselt et al. 2016; Dueling, Wang et
-// al. 2016 (the head lives in the network); n-step returns, Sutton 1988 (as in Rainbow,
-// Hessel et al. 2018); GRL for mixed traffic, Liu et al. (the paper).
+// al. 2016 (the head lives in the network); prioritized replay, Schaul et al. 2016; n-step
+// returns, Sutton 1988 (as in Rainbow, Hessel et al. 2018); GRL for mixed traffic, Liu et al.
+// (the paper).
 
 #include <grl/env/environment.hpp>
 #include <grl/graph/observation.hpp>
@@ -24,8 +25,11 @@
 #include <grl/replay/replay_buffer.hpp>
 #include <grl/rl/exploration.hpp>
 #include <grl/rl/parameters.hpp>
+#include <grl/rl/replay_policy.hpp>
 #include <grl/rl/targets.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <concepts>
 #include <cstdint>
 #include <limits>
@@ -81,7 +85,9 @@ struct EpisodeStats {
 /// @tparam Network  a QNetwork (GraphQNetwork with PlainHead or DuelingHead, or your own)
 /// @tparam Target   PlainTarget or DoubleTarget (any TargetRule)
 /// @tparam Loss     ConfiguredLoss (AgentParameters::loss), SquaredLoss, HuberLoss, ...
-template <QNetwork Network, TargetRule Target = PlainTarget, LossPolicy Loss = ConfiguredLoss>
+/// @tparam Replay   UniformReplay or PrioritizedReplay (any ReplayPolicy)
+template <QNetwork Network, TargetRule Target = PlainTarget, LossPolicy Loss = ConfiguredLoss,
+          ReplayPolicy Replay = UniformReplay>
 class Agent {
  public:
   static constexpr int num_nodes = Network::num_nodes;
@@ -96,6 +102,8 @@ class Agent {
   using observation_type = GraphObservation<num_nodes, num_features, scalar_type>;
   using actions_type = ActionVector<num_nodes>;
   using replay_type = ReplayBuffer<num_nodes, num_features, scalar_type>;
+  using replay_policy = Replay;
+  using sampler_type = typename Replay::template sampler<num_nodes, num_features, scalar_type>;
 
   explicit Agent(const AgentParameters& p = {})
       : params_(validate(p)),
@@ -105,6 +113,7 @@ class Agent {
         loss_(p),
         exploration_(p),
         replay_(p.replay_capacity),
+        sampler_(Replay::template make<num_nodes, num_features, scalar_type>(p)),
         rng_(p.seed ^ 0x5eed0f0a9e7u),
         act_batch_(Network::make_batch(1)),
         batch_s_(Network::make_batch(static_cast<int>(p.batch_size))),
@@ -130,6 +139,7 @@ class Agent {
         discount_for_steps_[m] = static_cast<scalar_type>(g);
       }
     }
+    if constexpr (sampler_type::prioritized) td_errors_.assign(static_cast<std::size_t>(p.batch_size), 0.0);
   }
 
   /// One action per slot (slots with mask 0 get 1, "straight", and are ignored). explore =
@@ -162,6 +172,7 @@ class Agent {
   void observe(const observation_type& s, const actions_type& a, double reward,
                const observation_type& s_next, const StepResult& result) {
     replay_.push(s, a, reward, s_next, result.done, result.truncated);
+    sampler_.after_push(replay_);
     after_push(reward);
   }
 
@@ -172,15 +183,19 @@ class Agent {
   void observe(const observation_type& s, const actions_type& a, double reward, const Rewards& agent_rewards,
                const observation_type& s_next, const StepResult& result) {
     replay_.push(s, a, reward, agent_rewards, s_next, result.done, result.truncated);
+    sampler_.after_push(replay_);
     after_push(reward);
   }
 
-  /// One gradient step on a batch sampled from the replay; returns its loss.
+  /// One gradient step on a batch sampled from the replay; returns its loss. With
+  /// prioritized replay the loss is importance-weighted and the replayed transitions get
+  /// new priorities.
   double update() {
     const int b = static_cast<int>(params_.batch_size);
     const Eigen::Index rows = static_cast<Eigen::Index>(b) * num_nodes;
     const NStep n_step{static_cast<int>(params_.n_step), params_.gamma};
-    replay_.sample(rng_, sample_, n_step);
+    sampler_.draw(replay_, rng_, sample_, steps_);
+    for (int i = 0; i < b; ++i) replay_.load_sample(sample_.indices[static_cast<std::size_t>(i)], sample_, i, n_step);
     for (int i = 0; i < b; ++i) {
       batch_s_.set_graph(i, sample_.states[i]);
       batch_next_.set_graph(i, sample_.next_states[i]);
@@ -221,8 +236,27 @@ class Agent {
                               std::span<scalar_type>(td_targets_));
     }
     const q_matrix& q = online_.forward(batch_s_);
+    std::span<const scalar_type> weights;
+    if constexpr (sampler_type::prioritized) weights = std::span<const scalar_type>(sample_.weights).first(b);
     const scalar_type loss = td_loss(loss_, q.topRows(rows), std::span<const scalar_type>(td_targets_),
-                                     td, dq_.topRows(rows));
+                                     td, dq_.topRows(rows), weights);
+    if constexpr (sampler_type::prioritized) {
+      // A transition's |δ| is the largest over its present AV slots: a surprise of one AV (a
+      // collision, an exit) is not diluted by the number of AVs on the road (docs/semantics.md).
+      for (int i = 0; i < b; ++i) {
+        double largest = 0.0;
+        for (int n = 0; n < num_nodes; ++n) {
+          const auto r = static_cast<std::size_t>(i * num_nodes + n);
+          if (td_mask_[r] == 0) continue;
+          const double delta = static_cast<double>(q(static_cast<Eigen::Index>(r), td_actions_[r])) -
+                               static_cast<double>(td_targets_[r]);
+          largest = std::max(largest, std::abs(delta));
+        }
+        td_errors_[static_cast<std::size_t>(i)] = largest;
+      }
+      sampler_.update_priorities(std::span<const std::int64_t>(sample_.indices).first(static_cast<std::size_t>(b)),
+                                 td_errors_);
+    }
     online_.backward(dq_);
     adam_.step(online_.parameters(), online_.gradients());
     ++updates_;
@@ -267,6 +301,7 @@ class Agent {
   Network& network() { return online_; }
   target_network_type& target_network() { return target_; }
   const replay_type& replay() const { return replay_; }
+  const sampler_type& sampler() const { return sampler_; }
   std::string shape_signature() const { return online_.shape_signature(); }
 
  private:
@@ -299,6 +334,7 @@ class Agent {
   Loss loss_;
   Exploration exploration_;
   replay_type replay_;
+  sampler_type sampler_;
   Rng rng_;
   typename Network::batch_type act_batch_, batch_s_, batch_next_;
   ReplaySample<num_nodes, num_features, scalar_type> sample_;
@@ -307,6 +343,7 @@ class Agent {
   std::vector<std::uint8_t> td_mask_, td_next_mask_, td_done_;
   std::vector<scalar_type> td_targets_, td_rewards_, td_agent_rewards_;
   std::vector<scalar_type> td_discounts_, discount_for_steps_;  // n-step only
+  std::vector<double> td_errors_;                               // prioritized only
 
   std::int64_t steps_ = 0;
   std::int64_t updates_ = 0;

@@ -1,9 +1,10 @@
 #pragma once
 // An Agent's state as checkpoint sections, and checkpoint files of it. Sections: "agent"
 // (target rule, scalar size, counters), "online", "target", "adam", "rng", and "replay" when
-// asked for. Hyper-parameters are not stored: they are the run's configuration, so load into
-// an agent built with the same AgentParameters (the seed may differ: the random stream comes
-// from the file).
+// asked for, with "priorities" beside it for an agent with prioritized replay.
+// Hyper-parameters are not stored: they are the run's configuration, so load into an agent
+// built with the same AgentParameters (the seed may differ: the random stream comes from the
+// file).
 
 #include <grl/io/checkpoint.hpp>
 #include <grl/replay/persist.hpp>
@@ -39,7 +40,10 @@ struct AgentPersistence {
     w.section("target").put_span(std::span<const S>(a.target_.parameters()));
     w.section("adam").put_span(std::span<const S>(a.adam_.state()));
     w.section("rng").put(a.rng_);
-    if (with_replay) write_replay(w.section("replay"), a.replay_);
+    if (with_replay) {
+      write_replay(w.section("replay"), a.replay_);
+      if constexpr (A::sampler_type::prioritized) write_priorities(w.section("priorities"), a.sampler_, a.replay_);
+    }
   }
 
   template <class A>
@@ -82,8 +86,33 @@ struct AgentPersistence {
     Rng rng;
     r.read_exact("rng", std::span<Rng>(&rng, 1));
     if (r.has("replay")) {
+      // A replay and its priorities belong together: the two policies do not share one.
+      constexpr bool prioritized = A::sampler_type::prioritized;
+      if (prioritized && !r.has("priorities")) {
+        throw io::CheckpointError(r.what() + ": a replay without priorities (written by an agent with uniform "
+                                             "replay); this agent's replay is prioritized");
+      }
+      if (!prioritized && r.has("priorities")) {
+        throw io::CheckpointError(r.what() + ": a replay with priorities (written by an agent with prioritized "
+                                             "replay); this agent's replay is uniform");
+      }
       auto rr = r.section("replay");
-      read_replay(rr, a.replay_, A::num_actions);
+      try {
+        read_replay(rr, a.replay_, A::num_actions);
+      } catch (...) {
+        if (a.replay_.stored_states() == 0) a.sampler_.clear();  // emptied by the damage: no priorities either
+        throw;
+      }
+      if constexpr (prioritized) {
+        try {
+          auto pr = r.section("priorities");
+          read_priorities(pr, a.sampler_, a.replay_);
+        } catch (...) {
+          a.replay_.clear();  // the replay just read has no valid priorities: both empty
+          a.sampler_.clear();
+          throw;
+        }
+      }
     }
     std::copy(online.begin(), online.end(), a.online_.parameters().begin());
     std::copy(target.begin(), target.end(), a.target_.parameters().begin());
@@ -102,29 +131,29 @@ struct AgentPersistence {
 };
 
 /// Adds the agent's sections to a checkpoint whose signature is agent.shape_signature().
-template <QNetwork Net, TargetRule T, LossPolicy L>
-void write_checkpoint(io::CheckpointWriter& w, const Agent<Net, T, L>& agent, bool with_replay) {
+template <QNetwork Net, TargetRule T, LossPolicy L, ReplayPolicy R>
+void write_checkpoint(io::CheckpointWriter& w, const Agent<Net, T, L, R>& agent, bool with_replay) {
   AgentPersistence::write(w, agent, with_replay);
 }
 
 /// Restores what write_checkpoint wrote. Checks the network shape first (the error names the
 /// differing shape element); on any error the agent is left as it was, except that a damaged
 /// replay section leaves the replay empty.
-template <QNetwork Net, TargetRule T, LossPolicy L>
-void read_checkpoint(const io::CheckpointReader& r, Agent<Net, T, L>& agent) {
+template <QNetwork Net, TargetRule T, LossPolicy L, ReplayPolicy R>
+void read_checkpoint(const io::CheckpointReader& r, Agent<Net, T, L, R>& agent) {
   AgentPersistence::read(r, agent);
 }
 
 /// Writes a checkpoint file atomically (temporary file + rename).
-template <QNetwork Net, TargetRule T, LossPolicy L>
-void save_checkpoint(const Agent<Net, T, L>& agent, const std::filesystem::path& path, bool with_replay = false) {
+template <QNetwork Net, TargetRule T, LossPolicy L, ReplayPolicy R>
+void save_checkpoint(const Agent<Net, T, L, R>& agent, const std::filesystem::path& path, bool with_replay = false) {
   io::CheckpointWriter w(agent.shape_signature());
   write_checkpoint(w, agent, with_replay);
   w.save(path);
 }
 
-template <QNetwork Net, TargetRule T, LossPolicy L>
-void load_checkpoint(Agent<Net, T, L>& agent, const std::filesystem::path& path) {
+template <QNetwork Net, TargetRule T, LossPolicy L, ReplayPolicy R>
+void load_checkpoint(Agent<Net, T, L, R>& agent, const std::filesystem::path& path) {
   read_checkpoint(io::CheckpointReader::from_file(path), agent);
 }
 

@@ -45,6 +45,13 @@ struct AgentParameters {
   /// at sample time; cut at done, at the episode's end and at an AV's exit (docs/semantics.md).
   std::int64_t n_step = 1;
 
+  // Prioritized replay (Schaul et al. 2016, proportional); read only by an agent with the
+  // PrioritizedReplay policy. Schaul et al.'s values for the proportional variant: α 0.6, β
+  // from 0.4 to 1 (there over the whole training, here over priority_beta_steps agent steps).
+  double priority_alpha = 0.6;            ///< P(j) ∝ p_j^α; 0 is uniform
+  double priority_beta = 0.4;             ///< importance-sampling exponent β at step 0
+  std::int64_t priority_beta_steps = 200'000;  ///< β reaches 1 at this agent step (0: β = 1 throughout)
+  double priority_epsilon = 1e-6;         ///< p = |δ| + ε: no transition is starved
 
   // Schedule, counted in agent steps (one act per environment step).
   std::int64_t update_interval = 10;
@@ -84,6 +91,10 @@ void for_each_field(Params& p, Visitor&& v) {
   v.integer("replay_capacity", p.replay_capacity, IntRange::at_least(2));  // a transition needs two states
   v.integer("replay_start_size", p.replay_start_size, IntRange::at_least(1));
   v.integer("n_step", p.n_step, IntRange{1, 100});
+  v.real("priority_alpha", p.priority_alpha, Range::unit());
+  v.real("priority_beta", p.priority_beta, Range::unit());
+  v.integer("priority_beta_steps", p.priority_beta_steps, IntRange::at_least(0));
+  v.real("priority_epsilon", p.priority_epsilon, Range{0.0, 1.0, true, false});
   v.integer("update_interval", p.update_interval, IntRange::at_least(1));
   v.integer("target_update_interval", p.target_update_interval, IntRange::at_least(1));
   v.real("target_update_tau", p.target_update_tau, Range{0.0, 1.0, true, false});

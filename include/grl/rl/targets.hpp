@@ -14,6 +14,8 @@
 // γ is replaced by the row's own discount d_i = γ^m_i, 0 where the return ended without a
 // bootstrap (the replay forms both, replay/replay_buffer.hpp):
 //   y_i = G_i + (1 − done_b) m'_i d_i · bootstrap_i.
+// Prioritized replay weighs each graph's terms in the loss by its importance weight w_b
+// (td_loss's `weights`): L = Σ_i w_b(i) ℓ(δ_i) / present.
 
 #include <grl/rl/parameters.hpp>
 
@@ -183,11 +185,16 @@ void compute_targets(const QMatrix& q_next_target, const QMatrix& q_next_online,
 }
 
 /// Mean loss over the slots present in s; writes dL/dQ into dq (same shape as q; a matrix
-/// or a block such as dq.topRows(rows)).
+/// or a block such as dq.topRows(rows)). `weights`: one per graph, or empty (all 1): each
+/// graph's terms of the loss and of dL/dQ are scaled by its weight.
 template <LossPolicy Loss, class QMatrix, class DqMatrix, class Scalar>
 Scalar td_loss(const Loss& loss, const QMatrix& q, std::span<const Scalar> targets,
-               const TdBatch<Scalar>& batch, DqMatrix&& dq) {
+               const TdBatch<Scalar>& batch, DqMatrix&& dq, std::span<const Scalar> weights = {}) {
   batch.check(q.rows(), static_cast<int>(q.cols()));
+  if (!weights.empty() && weights.size() != static_cast<std::size_t>(batch.graphs)) {
+    throw std::invalid_argument("td_loss: " + std::to_string(weights.size()) + " weights, expected one per graph (" +
+                                std::to_string(batch.graphs) + ")");
+  }
   dq.setZero();
   int present = 0;
   for (std::size_t r = 0; r < batch.mask.size(); ++r) present += batch.mask[r] != 0;
@@ -198,8 +205,14 @@ Scalar td_loss(const Loss& loss, const QMatrix& q, std::span<const Scalar> targe
     if (batch.mask[static_cast<std::size_t>(r)] == 0) continue;
     const int a = batch.actions[static_cast<std::size_t>(r)];
     const Scalar delta = q(r, a) - targets[static_cast<std::size_t>(r)];
-    total += loss.value(delta);
-    dq(r, a) = loss.derivative(delta) * scale;
+    if (weights.empty()) {
+      total += loss.value(delta);
+      dq(r, a) = loss.derivative(delta) * scale;
+    } else {
+      const Scalar w = weights[static_cast<std::size_t>(r / batch.nodes)];
+      total += w * loss.value(delta);
+      dq(r, a) = w * loss.derivative(delta) * scale;
+    }
   }
   return total * scale;
 }
