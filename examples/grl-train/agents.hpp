@@ -112,24 +112,31 @@ class RandomPolicy : public BaselinePolicy<N, F> {
 };
 
 /// Calls `f(std::type_identity<Agent>{})` with the agent type of `algo` (one of the four) on
-/// the network architecture `Arch`.
-template <class Env, class Arch, class F>
+/// the network architecture `Arch` with the replay policy `Replay`.
+template <class Env, class Arch, class Replay, class F>
 decltype(auto) with_agent(Algo algo, F&& f) {
   constexpr int N = Env::num_nodes, Fe = Env::num_features, A = Env::num_actions;
   switch (algo) {
-    case Algo::dqn: return f(std::type_identity<DQNAgent<N, Fe, A, float, Arch>>{});
-    case Algo::double_dqn: return f(std::type_identity<DoubleDQNAgent<N, Fe, A, float, Arch>>{});
-    case Algo::dueling_dqn: return f(std::type_identity<DuelingDQNAgent<N, Fe, A, float, Arch>>{});
-    case Algo::d3qn: return f(std::type_identity<D3QNAgent<N, Fe, A, float, Arch>>{});
+    case Algo::dqn: return f(std::type_identity<DQNAgent<N, Fe, A, float, Arch, Replay>>{});
+    case Algo::double_dqn: return f(std::type_identity<DoubleDQNAgent<N, Fe, A, float, Arch, Replay>>{});
+    case Algo::dueling_dqn: return f(std::type_identity<DuelingDQNAgent<N, Fe, A, float, Arch, Replay>>{});
+    case Algo::d3qn: return f(std::type_identity<D3QNAgent<N, Fe, A, float, Arch, Replay>>{});
     default: break;
   }
   throw std::logic_error("with_agent: " + std::string(to_string(algo)) + " is not an agent");
 }
 
+template <class Env, class Arch, class F>
+decltype(auto) with_replay(Algo algo, ReplayKind replay, F&& f) {
+  if (replay == ReplayKind::prioritized) return with_agent<Env, Arch, PrioritizedReplay>(algo, std::forward<F>(f));
+  return with_agent<Env, Arch, UniformReplay>(algo, std::forward<F>(f));
+}
+
 /// Calls `f(std::type_identity<Policy>{})` with the policy type of `algo` for environment
-/// `Env` (the agents on the network `arch` names), returning what `f` returns.
+/// `Env` (the agents on the network `arch` names, drawing their batches as `replay` says),
+/// returning what `f` returns.
 template <class Env, class F>
-decltype(auto) with_policy(Algo algo, NetworkArchitecture arch, F&& f) {
+decltype(auto) with_policy(Algo algo, NetworkArchitecture arch, ReplayKind replay, F&& f) {
   constexpr int N = Env::num_nodes, Fe = Env::num_features;
   switch (algo) {
     case Algo::rule:
@@ -138,8 +145,8 @@ decltype(auto) with_policy(Algo algo, NetworkArchitecture arch, F&& f) {
     case Algo::random: return f(std::type_identity<RandomPolicy<N, Fe>>{});
     default: break;
   }
-  if (arch == NetworkArchitecture::self_loops) return with_agent<Env, SelfLoopArchitecture>(algo, std::forward<F>(f));
-  return with_agent<Env, ReferenceArchitecture>(algo, std::forward<F>(f));
+  if (arch == NetworkArchitecture::self_loops) return with_replay<Env, SelfLoopArchitecture>(algo, replay, std::forward<F>(f));
+  return with_replay<Env, ReferenceArchitecture>(algo, replay, std::forward<F>(f));
 }
 
 }  // namespace grl::train

@@ -50,6 +50,11 @@ inline constexpr std::array<std::string_view, 2> reward_assignment_names{"team",
 enum class NetworkArchitecture : std::uint8_t { reference, self_loops };
 inline constexpr std::array<std::string_view, 2> architecture_names{"reference", "self_loops"};
 
+/// How the agents draw their batches: uniformly (the paper's) or by prioritized replay (its
+/// α, β and ε are the agent's priority_* keys).
+enum class ReplayKind : std::uint8_t { uniform, prioritized };
+inline constexpr std::array<std::string_view, 2> replay_names{"uniform", "prioritized"};
+
 inline std::string_view to_string(Algo a) { return algo_names[static_cast<std::size_t>(a)]; }
 
 inline std::optional<Algo> parse_algo(std::string_view s) {
@@ -72,6 +77,7 @@ struct TrainConfig {
   sumo::ControlMode test_mode = sumo::ControlMode::rl_safe;
   RewardAssignment reward_assignment = RewardAssignment::team;
   NetworkArchitecture architecture = NetworkArchitecture::reference;
+  ReplayKind replay = ReplayKind::uniform;
   /// The run's seed: the agent's streams and every episode's SUMO seed derive from it.
   std::uint64_t seed = 1;
 };
@@ -90,6 +96,7 @@ void for_each_field(C& c, Visitor&& v) {
   v.choice("test_mode", c.test_mode, control_mode_names);
   v.choice("reward_assignment", c.reward_assignment, reward_assignment_names);
   v.choice("architecture", c.architecture, architecture_names);
+  v.choice("replay", c.replay, replay_names);
   v.integer("seed", c.seed, IntRange::at_least(0));
   v.nested("scenario", c.scenario);
 }

@@ -74,7 +74,7 @@ inline void export_npz(const std::filesystem::path& checkpoint, const std::files
     throw UsageError("checkpoint '" + checkpoint.string() + "' is of a run of the baseline '" + algo + "' (" +
                      config_path.string() + "), which has no Q-network to export; expected a run of dqn, "
                      "double_dqn, dueling_dqn or d3qn");
-  with_policy<Environment>(cfg.algo, cfg.architecture, [&]<class Agent>(std::type_identity<Agent>) {
+  with_policy<Environment>(cfg.algo, cfg.architecture, cfg.replay, [&]<class Agent>(std::type_identity<Agent>) {
     if constexpr (requires { typename Agent::network_type; }) {
       using Net = typename Agent::network_type;
       Net net(1, 0);

@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return with_policy<Environment>(cfg.algo, cfg.architecture, [&]<class Agent>(std::type_identity<Agent>) {
+    return with_policy<Environment>(cfg.algo, cfg.architecture, cfg.replay, [&]<class Agent>(std::type_identity<Agent>) {
       if constexpr (requires { typename Agent::network_type; }) {
         Agent agent(cfg.agent);
         grl::load_checkpoint(agent, dir / checkpoint_name);

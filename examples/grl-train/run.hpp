@@ -71,7 +71,7 @@ using Environment = sumo::RampEnvironment<sumo::PaperRampSizes>;
 /// The whole run; returns the exit status.
 inline int run(const TrainConfig& cfg, const RunOptions& opts) {
   Progress progress(Progress::detect(opts.quiet), cfg.episodes + cfg.test_episodes);
-  return with_policy<Environment>(cfg.algo, cfg.architecture, [&]<class Policy>(std::type_identity<Policy>) {
+  return with_policy<Environment>(cfg.algo, cfg.architecture, cfg.replay, [&]<class Policy>(std::type_identity<Policy>) {
     TrainLoop<Environment, Policy> loop(cfg, opts.out, opts.checkpoint_every, opts.stop_after, progress);
     loop.record_trajectories(opts.trajectories);
     if (opts.resume.empty()) {
@@ -95,7 +95,7 @@ inline int run_eval(const TrainConfig& cfg, const RunOptions& opts, const std::f
                        "writes into a new directory and never touches the training run");
   }
   Progress progress(Progress::detect(opts.quiet), cfg.test_episodes);
-  return with_policy<Environment>(cfg.algo, cfg.architecture, [&]<class Policy>(std::type_identity<Policy>) {
+  return with_policy<Environment>(cfg.algo, cfg.architecture, cfg.replay, [&]<class Policy>(std::type_identity<Policy>) {
     TrainLoop<Environment, Policy> loop(cfg, opts.out, 0, 0, progress);
     if (!checkpoint.empty()) loop.load_policy(checkpoint);  // before anything is written
     prepare_new_run(cfg, opts, Environment::num_av, libsumo::Simulation::getVersion().second);

@@ -143,6 +143,27 @@ TEST_CASE("defaults: train without, test with the safety filter; team reward; th
   check_rejected(R"({"scenario": {"agent_exit_bonus": -1}})", "scenario.agent_exit_bonus", "expected a number >= 0");
 }
 
+TEST_CASE("replay and n-step keys: uniform one-step by default, read back exactly, ranges named") {
+  const TrainConfig d = make_config(nullptr, {}, "w", limits);
+  CHECK(d.replay == ReplayKind::uniform);
+  CHECK(d.agent.n_step == 1);
+  const TrainConfig a = from_text(
+      R"({"replay": "prioritized", "n_step": 5, "priority_alpha": 0.7, "priority_beta": 0.5,
+          "priority_beta_steps": 1234, "priority_epsilon": 0.001})");
+  const TrainConfig b = from_text(to_json(a).dump());
+  CHECK(to_json(b).dump() == to_json(a).dump());
+  CHECK(b.replay == ReplayKind::prioritized);
+  CHECK(b.agent.n_step == 5);
+  CHECK(b.agent.priority_alpha == 0.7);
+  CHECK(b.agent.priority_beta == 0.5);
+  CHECK(b.agent.priority_beta_steps == 1234);
+  CHECK(b.agent.priority_epsilon == 0.001);
+  check_rejected(R"({"replay": "ranked"})", "replay", "expected one of uniform, prioritized");
+  check_rejected(R"({"n_step": 0})", "n_step", "expected an integer in [1, 100]");
+  check_rejected(R"({"priority_alpha": 2})", "priority_alpha", "expected a number in [0, 1]");
+  check_rejected(R"({"priority_epsilon": 0})", "priority_epsilon", "expected a number in (0, 1]");
+}
+
 TEST_CASE("tuned preset: the paper's scenario and test protocol, the learning set-up of the experiments") {
   ConfigOverrides f;
   f.preset = "tuned";

@@ -1,7 +1,7 @@
 // grl-train end to end on a small SUMO scenario: every agent and baseline produces the
 // documented files and columns with finite values, and an interrupted run (by
 // --stop-after or by SIGTERM) resumed from its checkpoint produces the same rows as an
-// uninterrupted one.
+// uninterrupted one, also with n-step returns and prioritized replay.
 
 #include "run_program.hpp"
 
@@ -239,6 +239,31 @@ TEST_CASE("tuned preset with --set: the per-AV set-up runs end to end and is rec
   CHECK(split(lines[2], ' ').front() == "");  // rows are right-aligned numbers
   const Outcome baseline = run_program(GRL_PROBE_EXE, {(dir / "nowhere").string()});
   CHECK(baseline.status == 1);
+}
+
+TEST_CASE("n-step returns and prioritized replay through --set: the run completes, and resumes exactly") {
+  const fs::path dir = fresh_dir("e2e_nstep_per");
+  write_text(dir / "config.json", small_config(dir / "sumo"));
+  const std::vector<std::string> common{"--set", "n_step=3", "--set", "replay=prioritized", "--episodes", "4",
+                                        "--test-episodes", "1"};
+  const fs::path whole = uninterrupted(dir, common);
+  const auto config = nlohmann::json::parse(slurp(whole / "config.json"));
+  CHECK(config.at("n_step") == 3);
+  CHECK(config.at("replay") == "prioritized");
+  CHECK(config.at("priority_alpha") == 0.6);
+  check_log(whole, "train", 4, true, true);
+  check_log(whole, "test", 1, false, true);
+
+  // The checkpoint after episode 2 carries the replay and its priorities.
+  const fs::path part = dir / "part";
+  std::vector<std::string> args{"--config", (dir / "config.json").string(), "--out", part.string(),
+                                "--quiet", "--stop-after", "2", "--checkpoint-every", "3"};
+  args.insert(args.end(), common.begin(), common.end());
+  const Outcome first = run_grl_train(args);
+  REQUIRE_MESSAGE(first.status == 0, first.output);
+  const Outcome second = run_grl_train({"--resume", (part / "checkpoint.grl").string(), "--quiet"});
+  REQUIRE_MESSAGE(second.status == 0, second.output);
+  check_same_rows(whole, part);
 }
 
 TEST_CASE("SIGTERM ends the episode, checkpoints, and the resumed run equals the uninterrupted one") {
