@@ -11,3 +11,4 @@ grl_add_compile_fail(rl_agent_slot compile_fail_agent_slot.cpp EXPECT "satisf(y|
 grl_add_compile_fail(rl_agent_not_qnetwork compile_fail_agent_not_qnetwork.cpp EXPECT "satisf(y|action of) [^A-Za-z]*QNetwork")
 grl_add_compile_fail(rl_agent_bad_loss compile_fail_agent_bad_loss.cpp EXPECT "satisf(y|action of) [^A-Za-z]*LossPolicy")
 grl_add_doctest(rl_agent_replay SOURCES test_agent_replay.cpp LABELS rl)
+grl_add_compile_fail(rl_agent_bad_replay compile_fail_agent_bad_replay.cpp EXPECT "satisf(y|action of) [^A-Za-z]*ReplayPolicy")
