@@ -99,3 +99,24 @@ TEST_CASE_TEMPLATE("act, observe and update allocate nothing in steady state", A
   const SlotRewards per_slot = SlotRewards::LinSpaced(Env::num_nodes, -1.0, 1.0);
   CHECK(steady_allocations(agent, env, s, episode, 30, true, &per_slot) == 0);  // the per-slot path
 }
+
+// n-step returns and prioritized replay: the walks, the sum tree's sampling and its priority
+// updates run on storage sized at construction or grown during warm-up.
+using PerDQN = grl::DQNAgent<40, 8, 3, float, grl::ReferenceArchitecture, grl::PrioritizedReplay>;
+using PerD3QN = grl::D3QNAgent<40, 8, 3, float, grl::ReferenceArchitecture, grl::PrioritizedReplay>;
+TEST_CASE_TEMPLATE("n-step returns and prioritized replay allocate nothing in steady state", Agent, grl::d3qn, PerDQN,
+                   PerD3QN) {
+  grl::AgentParameters p = warm_parameters();
+  p.n_step = 3;
+  Agent agent(p);
+  Env env;
+  std::uint64_t episode = 1;
+  auto s = env.reset(episode);
+  steady_allocations(agent, env, s, episode, 100, false);
+  REQUIRE(agent.replay().stored_states() == 80);
+  const auto updates = agent.updates();
+  CHECK(steady_allocations(agent, env, s, episode, 30, true) == 0);
+  CHECK(agent.updates() - updates >= 10);
+  const SlotRewards per_slot = SlotRewards::LinSpaced(Env::num_nodes, -1.0, 1.0);
+  CHECK(steady_allocations(agent, env, s, episode, 30, true, &per_slot) == 0);
+}
