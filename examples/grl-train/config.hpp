@@ -55,7 +55,10 @@ inline constexpr std::array<std::string_view, 2> architecture_names{"reference",
 enum class ReplayKind : std::uint8_t { uniform, prioritized };
 inline constexpr std::array<std::string_view, 2> replay_names{"uniform", "prioritized"};
 
-inline std::string_view to_string(Algo a) { return algo_names[static_cast<std::size_t>(a)]; }
+inline std::string_view to_string(Algo a) {
+  const auto i = static_cast<std::size_t>(a);
+  return i < algo_names.size() ? algo_names[i] : std::string_view("unknown");
+}
 
 inline std::optional<Algo> parse_algo(std::string_view s) {
   for (std::size_t i = 0; i < algo_names.size(); ++i)

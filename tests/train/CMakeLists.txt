@@ -53,7 +53,8 @@ if(NOT _grl_train_missing)
       add_test(NAME train:npz_export_${_case}
         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_npz_export.py
                 $<TARGET_FILE:grl-train> ${PROJECT_SOURCE_DIR}/scripts/load_npz_torch.py ${_case})
-      set_tests_properties(train:npz_export_${_case} PROPERTIES LABELS train)
+      # grl-train runs libsumo: sanitizer builds need the suppressions of its one-time allocations.
+      set_tests_properties(train:npz_export_${_case} PROPERTIES LABELS train ENVIRONMENT "${GRL_LSAN_ENVIRONMENT}")
     endforeach()
   else()
     grl_missing("train:npz_export_* are not registered: /usr/bin/python3 lacks numpy or torch (Debian packages python3-numpy, python3-torch)")
