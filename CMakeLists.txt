@@ -67,7 +67,14 @@ if(GRL_HAVE_SUMO)
   add_library(grl::sumo ALIAS grl_sumo)
   set_target_properties(grl_sumo PROPERTIES EXPORT_NAME sumo)
   target_link_libraries(grl_sumo INTERFACE grl SUMO::libsumocpp)
-  message(STATUS "grl: building grl::sumo against SUMO::libsumocpp from ${SUMO_DIR}")
+  # The same adapter over TraCI (a sumo or sumo-gui child process): SUMO ships libtracicpp
+  # beside libsumocpp in the same package.
+  add_library(grl_sumo_traci INTERFACE)
+  add_library(grl::sumo_traci ALIAS grl_sumo_traci)
+  set_target_properties(grl_sumo_traci PROPERTIES EXPORT_NAME sumo_traci)
+  target_link_libraries(grl_sumo_traci INTERFACE grl SUMO::libtracicpp)
+  message(STATUS "grl: building grl::sumo against SUMO::libsumocpp and grl::sumo_traci against "
+                 "SUMO::libtracicpp from ${SUMO_DIR}")
 endif()
 
 # ---- our own targets: warnings, never on the exported ones --------------------------
@@ -93,7 +100,7 @@ if(GRL_INSTALL)
   install(FILES ${GRL_GENERATED_INCLUDE_DIR}/grl/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/grl)
   set(_grl_export_targets grl)
   if(GRL_HAVE_SUMO)
-    list(APPEND _grl_export_targets grl_sumo)
+    list(APPEND _grl_export_targets grl_sumo grl_sumo_traci)
   endif()
   install(TARGETS ${_grl_export_targets} EXPORT grlTargets)
   set(GRL_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/grl)

@@ -8,6 +8,11 @@ if(GRL_HAVE_SUMO)
   foreach(suite network episode steady_state errors)
     grl_add_doctest(sumo_${suite} SOURCES test_${suite}.cpp LIBS grl::sumo LABELS sumo)
   endforeach()
+  # Both back ends in one process: each in its own translation unit (SUMO's headers allow one
+  # API per unit), compared in a third.
+  grl_add_doctest(sumo_traci_backend
+    SOURCES test_traci_backend.cpp libsumo_episode.cpp traci_episode.cpp
+    LIBS grl::sumo grl::sumo_traci LABELS sumo)
 else()
-  grl_missing("sumo_network, sumo_episode, sumo_steady_state and sumo_errors are not built: they need SUMO (grl::sumo, see GRL_WITH_SUMO)")
+  grl_missing("sumo_network, sumo_episode, sumo_steady_state, sumo_errors and sumo_traci_backend are not built: they need SUMO (grl::sumo, see GRL_WITH_SUMO)")
 endif()

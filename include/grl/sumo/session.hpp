@@ -1,8 +1,9 @@
 #pragma once
-// RAII ownership of the process's one libsumo simulation. libsumo is a set of static
-// functions over one global simulation, so a second live owner is refused, not shared.
+// RAII ownership of the one simulation a SUMO back end drives. Both APIs are static functions
+// over a global simulation (libsumo's in-process one, libtraci's current connection), so a
+// second live owner per back end is refused, not shared.
 
-#include <libsumo/Simulation.h>
+#include <grl/sumo/backend.hpp>
 
 #include <atomic>
 #include <stdexcept>
@@ -11,58 +12,70 @@
 
 namespace grl::sumo {
 
-/// Owns libsumo's simulation for its lifetime: start on the first load, reload afterwards,
-/// close on destruction. Constructing a second one while one is alive throws.
+/// Owns the back end's simulation for its lifetime: start on the first load, reload
+/// afterwards, close on destruction. Constructing a second one while one is alive throws.
+template <SumoBackend Backend>
 class SumoSession {
  public:
-  SumoSession() {
+  explicit SumoSession(SimulatorOptions options = {}) : options_(options) {
+    if (options_.gui && !Backend::supports_gui) {
+      throw std::invalid_argument("grl::sumo: the " + std::string(Backend::name) +
+                                  " back end cannot run sumo-gui; use grl::sumo::Traci for the GUI");
+    }
     bool expected = false;
     if (!live().compare_exchange_strong(expected, true)) {
-      throw std::logic_error(
-          "grl::sumo: a libsumo simulation is already live in this process (libsumo allows one "
-          "simulation per process); destroy the other grl::sumo environment first, or run the "
-          "second one in another process");
+      throw std::logic_error("grl::sumo: a " + std::string(Backend::name) +
+                             " simulation is already live in this process (one simulation per process); destroy the other "
+                             "grl::sumo environment first, or run the second one in another process");
     }
-    if (libsumo::Simulation::isLoaded()) {
+    if (Backend::Simulation::isLoaded()) {
       live() = false;
-      throw std::logic_error(
-          "grl::sumo: libsumo already has a simulation loaded by other code in this process "
-          "(libsumo allows one simulation per process); close it first");
+      throw std::logic_error("grl::sumo: " + std::string(Backend::name) +
+                             " already has a simulation loaded by other code in this process; close it first");
     }
   }
   SumoSession(const SumoSession&) = delete;
   SumoSession& operator=(const SumoSession&) = delete;
   ~SumoSession() {
     try {
-      if (libsumo::Simulation::isLoaded()) libsumo::Simulation::close();
+      if (Backend::Simulation::isLoaded()) Backend::Simulation::close();
     } catch (...) {  // a destructor must not throw; the process keeps running
     }
     live() = false;
   }
 
   /// Starts the simulation with `args` (sumo's command line without argv[0]) or, when one is
-  /// loaded, reloads it with them. libsumo errors are rethrown with the command line.
+  /// loaded, reloads it with them. Back-end errors are rethrown with the command line.
   void load(const std::vector<std::string>& args) {
+    std::vector<std::string> full = args;
+    // sumo-gui waits for a click to run and stays open at the end unless told otherwise.
+    if (options_.gui) full.insert(full.end(), {"--start", "--quit-on-end"});
     try {
-      if (libsumo::Simulation::isLoaded()) {
-        libsumo::Simulation::load(args);
+      if (Backend::Simulation::isLoaded()) {
+        Backend::Simulation::load(full);
       } else {
-        std::vector<std::string> cmd{"sumo"};
-        cmd.insert(cmd.end(), args.begin(), args.end());
-        libsumo::Simulation::start(cmd);
+        full.insert(full.begin(), binary());
+        Backend::Simulation::start(full);
       }
     } catch (const std::exception& e) {
-      std::string line = "sumo";
+      std::string line = binary();
       for (const auto& a : args) line += " " + a;
-      throw std::runtime_error("grl::sumo: libsumo could not load the scenario (" + line + "): " + e.what());
+      throw std::runtime_error("grl::sumo: " + std::string(Backend::name) + " could not load the scenario (" + line +
+                               "): " + e.what());
     }
   }
+
+  /// The simulator binary the back end starts: sumo or sumo-gui.
+  std::string binary() const { return options_.gui ? "sumo-gui" : "sumo"; }
+  const SimulatorOptions& options() const { return options_; }
 
  private:
   static std::atomic<bool>& live() {
     static std::atomic<bool> flag{false};
     return flag;
   }
+
+  SimulatorOptions options_;
 };
 
 }  // namespace grl::sumo

@@ -1,0 +1,13 @@
+// The TraCI side of the back-end comparison (test_traci_backend.cpp): plain sumo as a child.
+#include "backend_episode.hpp"
+
+#include <grl/sumo/ramp_env_traci.hpp>
+
+namespace grl_test {
+
+EpisodeRecord traci_episode(const grl::sumo::RampScenarioConfig& config, std::uint64_t seed, std::uint32_t action_seed) {
+  grl::sumo::TraciRampEnvironment<> env(config);
+  return record_episode(env, seed, action_seed);
+}
+
+}  // namespace grl_test
