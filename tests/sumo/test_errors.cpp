@@ -84,6 +84,13 @@ TEST_CASE("bad configuration values are named with what was expected") {
   c = grl_test::sumo_config("errors_config");
   c.hv_inflow = -1.0;
   CHECK(has(message_of([&] { Env env(c); }), "hv_inflow"));
+  // SUMO would read the path as a list of two files.
+  c = grl_test::sumo_config("errors_config");
+  c.work_dir += "/a,b";
+  const std::string comma = message_of([&] { Env env(c); });
+  CHECK(has(comma, "work_dir"));
+  CHECK(has(comma, "without ','"));
+  CHECK(!std::filesystem::exists(c.work_dir));
 }
 
 TEST_CASE("protocol misuse and bad actions throw, libsumo failures carry context") {

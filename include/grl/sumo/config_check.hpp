@@ -20,6 +20,10 @@ inline void validate(const RampScenarioConfig& c) {
                "0 < first < second < highway_length (" + fields::format_number(c.highway_length) +
                    "): two ramps in driving order on the highway");
   }
+  if (c.work_dir.find(',') != std::string::npos) {
+    check.fail("work_dir", "\"" + c.work_dir + "\"",
+               "a directory path without ',' (SUMO and netconvert read their file options as comma-separated lists)");
+  }
   for (std::size_t i = 0; i < c.sumo_options.size(); ++i) {
     for (auto reserved : reserved_sumo_options) {
       if (c.sumo_options[i] == reserved) {

@@ -149,6 +149,12 @@ inline ScenarioFiles prepare_scenario_files(const RampScenarioConfig& config, co
   validate(config);
   namespace fs = std::filesystem;
   const fs::path root = fs::absolute(fs::path(config.work_dir));
+  // validate() refuses a ',' in work_dir; the current directory may still bring one in.
+  if (root.string().find(',') != std::string::npos) {
+    throw std::invalid_argument("grl::sumo: the scenario directory '" + root.string() +
+                                "' contains ','; SUMO and netconvert read their file options as comma-separated "
+                                "lists: choose a work_dir (or working directory) without ','");
+  }
   detail::make_dir(root);
 
   const std::string nod = detail::node_xml(config);
