@@ -178,11 +178,11 @@ def check_grid_axes(script, fake, sweep):
              "--grl-train", fake, "--", "--episodes", "2"])
     assert r.returncode == 0 and "12 runs to do, 0 already complete" in r.stdout, r
     combos = sorted(os.listdir(sweep))
-    assert combos == sorted(f"gamma={g},scenario.hv_inflow={h}"
+    assert combos == sorted(f"gamma={g}+scenario.hv_inflow={h}"
                             for g in ("0.9", "0.99") for h in ("0.2", "0.3", "0.4")), combos
     for combo in combos:
         assert sorted(os.listdir(os.path.join(sweep, combo))) == ["dqn", "rule"], combo
-        sets = [a for pair in combo.split(",") for a in ("--set", pair)]
+        sets = [a for pair in combo.split("+") for a in ("--set", pair)]
         out = os.path.join(sweep, combo, "dqn", "seed1")
         args = recorded_args(os.path.join(sweep, combo), "dqn", 1)
         assert args == ["--quiet", "--out", out, "--algo", "dqn", "--seed", "1", "--force",
