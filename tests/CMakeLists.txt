@@ -18,12 +18,20 @@ function(grl_add_doctest name)
   # tests/support: helpers every suite may use (scratch_dir.hpp).
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   grl_target_options(${name})
-  set(_props ENVIRONMENT "${GRL_LSAN_ENVIRONMENT}")
-  if(ARG_LABELS)
-    list(APPEND _props LABELS "${ARG_LABELS}")
-  endif()
-  doctest_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES ${_props}
+  doctest_discover_tests(${name} TEST_PREFIX "${name}:" TEST_LIST ${name}_TESTS
+    PROPERTIES ENVIRONMENT "${GRL_LSAN_ENVIRONMENT}"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # The labels come from a file of our own that ctest reads after the discovered tests: a list
+  # handed on through doctest_discover_tests(PROPERTIES) is split on the way, and every label
+  # after the first is lost.
+  if(ARG_LABELS)
+    set(_labels_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+    file(WRITE "${_labels_file}"
+      "if(DEFINED ${name}_TESTS)\n"
+      "  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${ARG_LABELS}\")\n"
+      "endif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${_labels_file}")
+  endif()
 endfunction()
 
 # grl_add_compile_fail(<name> <source> EXPECT <regex> [LIBS <target>...])
