@@ -9,19 +9,14 @@
 // a push that opens a new chunk allocates, every other push does not, and once the ring is
 // full nothing allocates again. Sampling is uniform over the stored transitions (or at
 // positions a prioritized sampler chose, replay/prioritized.hpp) and writes into a
-// caller-owned, preallocated ReplaySample.
-//
-// n-step returns are formed at sample time by walking forward through the stored entries of
-// the transition's episode (docs/semantics.md): per slot i, G_i = Σ_{k<m} γ^k r_{t+k,i} and a
-// bootstrap from s_{t+m} with γ^m, where m ≤ n stops early at `done` (no bootstrap), at the
-// last stored state of the episode (truncation, or an episode still running: bootstrap from
-// it), and for slot i alone when its AV leaves (mask_i(s_{t+k+1}) = 0: no bootstrap). The walk
-// follows the has-next links: a state carries one only when the next stored entry is its
-// successor in the same episode, and the newest entry never carries one, so a walk can cross
-// neither an episode's end nor the ring's write position.
+// caller-owned, preallocated ReplaySample, with n-step returns formed at sample time
+// (replay/n_step.hpp).
 
 #include <grl/graph/observation.hpp>
 #include <grl/nn/random.hpp>
+#include <grl/replay/bit_packing.hpp>
+#include <grl/replay/n_step.hpp>
+#include <grl/replay/replay_sample.hpp>
 
 #include <algorithm>
 #include <array>
@@ -35,62 +30,6 @@
 #include <vector>
 
 namespace grl {
-
-/// How a sampled transition's return is formed: over up to `n` steps with discount `gamma`
-/// (n = 1: the stored one-step transition; gamma is then not used).
-struct NStep {
-  int n = 1;
-  double gamma = 1.0;
-};
-
-/// Preallocated output of ReplayBuffer::sample: `size()` transitions (s, a, r, s', done);
-/// `agent_rewards[i]` holds each slot's reward (the shared r in every slot when the
-/// transition was pushed with one reward for all). With n-step returns r is the discounted
-/// return G over the walk, s' the state it bootstraps from, and `bootstrap_steps` says per
-/// slot over how many steps (γ^m) it bootstraps.
-template <int N, int F, class Scalar = float>
-struct ReplaySample {
-  using observation_type = GraphObservation<N, F, Scalar>;
-
-  explicit ReplaySample(int max_batch)
-      : states(check(max_batch)), next_states(max_batch), actions(max_batch),
-        rewards(max_batch), agent_rewards(max_batch), done(max_batch), indices(max_batch),
-        bootstrap_steps(max_batch), weights(max_batch, Scalar(1)), size_(max_batch) {}
-
-  int size() const { return size_; }
-  int max_size() const { return static_cast<int>(states.size()); }
-  void resize(int b) {
-    if (b < 1 || b > max_size()) {
-      throw std::invalid_argument("ReplaySample::resize: batch " + std::to_string(b) +
-                                  ", expected 1.." + std::to_string(max_size()));
-    }
-    size_ = b;
-  }
-
-  std::vector<observation_type> states;
-  std::vector<observation_type> next_states;
-  std::vector<ActionVector<N>> actions;
-  std::vector<Scalar> rewards;
-  std::vector<Eigen::Array<Scalar, N, 1>> agent_rewards;
-  std::vector<std::uint8_t> done;  ///< 1: s' is terminal (truncation is not)
-  std::vector<std::int64_t> indices;  ///< ring positions of the transitions (their s)
-  /// Per slot: m, the steps between s and the s' it bootstraps from (its target adds
-  /// γ^m · Q(s')); 0: no bootstrap (absent in s, its AV left before s', or s' terminal).
-  std::vector<std::array<std::uint8_t, N>> bootstrap_steps;
-  /// Importance-sampling weight of each transition in the loss: 1 unless a prioritized
-  /// sampler drew the batch.
-  std::vector<Scalar> weights;
-
- private:
-  static std::size_t check(int max_batch) {
-    if (max_batch < 1) {
-      throw std::invalid_argument("ReplaySample: max_batch " + std::to_string(max_batch) +
-                                  ", expected ≥ 1");
-    }
-    return static_cast<std::size_t>(max_batch);
-  }
-  int size_;
-};
 
 template <int N, int F, class Scalar = float>
 class ReplayBuffer {
@@ -216,7 +155,7 @@ class ReplayBuffer {
   }
 
   /// Writes the transition at ring position p into row i of `out`, with its return over up to
-  /// `steps.n` steps (see the header comment; n = 1 is the stored transition as it is). Also
+  /// `steps.n` steps (replay/n_step.hpp; n = 1 is the stored transition as it is). Also
   /// sets out.indices[i] = p; out.weights is the sampler's and left as it is.
   void load_sample(std::int64_t p, sample_type& out, int i, const NStep& steps = {}) const {
     if (!has_transition(p)) {
@@ -230,45 +169,12 @@ class ReplayBuffer {
     unpack(first, out.states[row]);
     for (int n = 0; n < N; ++n) out.actions[row](n) = first.actions[static_cast<std::size_t>(n)];
     // Returns in double, rounded once to Scalar: for n = 1 they are the stored rewards.
-    double shared = first.reward;
-    std::array<double, N> g;
-    std::array<bool, N> follows;  // slot present in s and in every state of the walk so far
-    for (int n = 0; n < N; ++n) {
-      g[static_cast<std::size_t>(n)] = reward_of(first, n);
-      follows[static_cast<std::size_t>(n)] = mask_bit(first, n);
-    }
-    double discount = 1.0;
-    std::int64_t at = p;  // the walk's current state s_{t+m−1}; its transition is consumed
-    int m = 0;
-    bool done = false;
-    for (;;) {
-      ++m;
-      const Entry& from = entry(at);
-      const Entry& next = entry((at + 1) % capacity_);  // s_{t+m}
-      if ((from.flags & flag_done) != 0) {
-        done = true;
-        break;
-      }
-      for (int n = 0; n < N; ++n) {
-        if (follows[static_cast<std::size_t>(n)] && !mask_bit(next, n)) follows[static_cast<std::size_t>(n)] = false;
-      }
-      // Stops at n steps, or at the episode's last stored state (no transition leaves it).
-      if (m == steps.n || (next.flags & flag_has_next) == 0) break;
-      at = (at + 1) % capacity_;
-      discount *= steps.gamma;
-      shared += discount * next.reward;
-      for (int n = 0; n < N; ++n) {
-        if (follows[static_cast<std::size_t>(n)]) g[static_cast<std::size_t>(n)] += discount * reward_of(next, n);
-      }
-    }
-    unpack(entry((at + 1) % capacity_), out.next_states[row]);
-    out.rewards[row] = static_cast<Scalar>(shared);
-    for (int n = 0; n < N; ++n) {
-      out.agent_rewards[row](n) = static_cast<Scalar>(g[static_cast<std::size_t>(n)]);
-      out.bootstrap_steps[row][static_cast<std::size_t>(n)] =
-          !done && follows[static_cast<std::size_t>(n)] ? static_cast<std::uint8_t>(m) : 0;
-    }
-    out.done[row] = done ? 1 : 0;
+    const auto g = detail::n_step_return<N>(Ring{*this}, p, steps);
+    unpack(entry(g.bootstrap), out.next_states[row]);
+    out.rewards[row] = static_cast<Scalar>(g.shared);
+    for (int n = 0; n < N; ++n) out.agent_rewards[row](n) = static_cast<Scalar>(g.slots[static_cast<std::size_t>(n)]);
+    out.bootstrap_steps[row] = g.bootstrap_steps;
+    out.done[row] = g.done ? 1 : 0;
     out.indices[row] = p;
   }
 
@@ -372,8 +278,7 @@ class ReplayBuffer {
       const Entry& e = entry(p);
       if ((e.flags & flag_has_next) == 0) continue;
       for (int n = 0; n < N; ++n) {
-        const bool present = ((e.mask[static_cast<std::size_t>(n >> 6)] >> (n & 63)) & 1U) != 0;
-        if (present && e.actions[static_cast<std::size_t>(n)] >= action_limit) {
+        if (mask_bit(e, n) && e.actions[static_cast<std::size_t>(n)] >= action_limit) {
           const int action = e.actions[static_cast<std::size_t>(n)];
           clear();
           throw std::invalid_argument("replay entry " + std::to_string(p) + " holds action " +
@@ -389,14 +294,23 @@ class ReplayBuffer {
   static constexpr std::uint8_t flag_done = 2;
   static constexpr std::uint8_t flag_agent_rewards = 4;
 
-  static bool mask_bit(const Entry& e, int n) {
-    return ((e.mask[static_cast<std::size_t>(n >> 6)] >> (n & 63)) & 1U) != 0;
-  }
+  static bool mask_bit(const Entry& e, int n) { return bits::test(e.mask, n); }
   /// Slot n's reward of the transition leaving e (the shared one unless stored per slot).
   static double reward_of(const Entry& e, int n) {
     return (e.flags & flag_agent_rewards) != 0 ? static_cast<double>(e.agent_rewards[static_cast<std::size_t>(n)])
                                                : e.reward;
   }
+  /// What the n-step walk reads of the ring (detail::n_step_return).
+  struct Ring {
+    const ReplayBuffer& buffer;
+    const Entry& at(std::int64_t p) const { return buffer.entry(p); }
+    std::int64_t after(std::int64_t p) const { return (p + 1) % buffer.capacity_; }
+    static bool done(const Entry& e) { return (e.flags & flag_done) != 0; }
+    static bool has_next(const Entry& e) { return (e.flags & flag_has_next) != 0; }
+    static bool present(const Entry& e, int n) { return mask_bit(e, n); }
+    static double reward(const Entry& e) { return e.reward; }
+    static double reward(const Entry& e, int n) { return reward_of(e, n); }
+  };
 
   std::int64_t newest() const { return (write_ + capacity_ - 1) % capacity_; }
 
@@ -427,48 +341,12 @@ class ReplayBuffer {
     if (stored_ < capacity_) ++stored_;
   }
 
-  // Bits are packed eight bytes at a time (SWAR): bit k of the stream is byte k of the
-  // source, words little-endian, so bit k sits in word k / 64 at position k % 64.
-  template <int count>
-  static void pack_bits(const std::uint8_t* src, std::array<std::uint64_t, (count + 63) / 64>& words) {
-    auto* out = reinterpret_cast<unsigned char*>(words.data());
-    std::memset(out, 0, words.size() * 8);
-    int k = 0;
-    for (; k + 8 <= count; k += 8) {
-      std::uint64_t x;
-      std::memcpy(&x, src + k, 8);
-      // 0x80 in every byte that is nonzero, then 0x01 ...
-      x = ((((x & 0x7f7f7f7f7f7f7f7fULL) + 0x7f7f7f7f7f7f7f7fULL) | x) & 0x8080808080808080ULL) >> 7;
-      // ... gathered into one byte: byte i → bit i (no two partial products collide).
-      out[k / 8] = static_cast<unsigned char>((x * 0x0102040810204080ULL) >> 56);
-    }
-    if constexpr (count % 8 != 0) {
-      for (; k < count; ++k) words[k >> 6] |= static_cast<std::uint64_t>(src[k] != 0) << (k & 63);
-    }
-  }
-  template <int count>
-  static void unpack_bits(const std::array<std::uint64_t, (count + 63) / 64>& words, std::uint8_t* dst) {
-    static constexpr auto spread = [] {
-      std::array<std::uint64_t, 256> t{};
-      for (unsigned v = 0; v < 256; ++v) {
-        for (unsigned i = 0; i < 8; ++i) t[v] |= static_cast<std::uint64_t>((v >> i) & 1U) << (8 * i);
-      }
-      return t;
-    }();
-    const auto* in = reinterpret_cast<const unsigned char*>(words.data());
-    int k = 0;
-    for (; k + 8 <= count; k += 8) std::memcpy(dst + k, &spread[in[k / 8]], 8);
-    if constexpr (count % 8 != 0) {
-      for (; k < count; ++k) dst[k] = static_cast<std::uint8_t>((words[k >> 6] >> (k & 63)) & 1U);
-    }
-  }
-
   static void pack(const observation_type& s, Entry& e) {
     for (int r = 0; r < N; ++r) {
       for (int c = 0; c < F; ++c) e.features[r * F + c] = static_cast<float>(s.features(r, c));
     }
-    pack_bits<N * N>(s.adjacency.data(), e.adjacency);
-    pack_bits<N>(s.mask.data(), e.mask);
+    bits::pack<N * N>(s.adjacency.data(), e.adjacency);
+    bits::pack<N>(s.mask.data(), e.mask);
     std::memset(e.actions.data(), 0, e.actions.size());
     e.agent_rewards.fill(0.0f);
     e.reward = 0.0;
@@ -478,8 +356,8 @@ class ReplayBuffer {
     for (int r = 0; r < N; ++r) {
       for (int c = 0; c < F; ++c) s.features(r, c) = static_cast<Scalar>(e.features[r * F + c]);
     }
-    unpack_bits<N * N>(e.adjacency, s.adjacency.data());
-    unpack_bits<N>(e.mask, s.mask.data());
+    bits::unpack<N * N>(e.adjacency, s.adjacency.data());
+    bits::unpack<N>(e.mask, s.mask.data());
   }
 
   /// Is s the state stored in e (as packing would store it)?
@@ -489,9 +367,9 @@ class ReplayBuffer {
         if (e.features[r * F + c] != static_cast<float>(s.features(r, c))) return false;
       }
     }
-    pack_bits<N>(s.mask.data(), scratch_mask_);
+    bits::pack<N>(s.mask.data(), scratch_mask_);
     if (scratch_mask_ != e.mask) return false;
-    pack_bits<N * N>(s.adjacency.data(), scratch_adjacency_);
+    bits::pack<N * N>(s.adjacency.data(), scratch_adjacency_);
     return scratch_adjacency_ == e.adjacency;
   }
 
