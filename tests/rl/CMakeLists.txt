@@ -3,6 +3,7 @@ grl_add_doctest(rl_checkpoint_format SOURCES test_checkpoint_format.cpp LABELS r
 grl_add_doctest(rl_exploration SOURCES test_exploration.cpp LABELS rl)
 grl_add_doctest(rl_parameters SOURCES test_parameters.cpp LABELS rl)
 grl_add_doctest(rl_agent SOURCES test_agent.cpp LABELS rl)
+grl_add_doctest(rl_agent_checkpoint SOURCES test_agent_checkpoint.cpp LABELS rl)
 grl_add_doctest(rl_episode_loop SOURCES test_episode_loop.cpp LABELS rl)
 grl_add_doctest(rl_agent_learning SOURCES test_agent_learning.cpp LABELS rl)
 # Its own binary: it replaces the global operator new to count allocations.
