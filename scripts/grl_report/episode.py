@@ -1,0 +1,214 @@
+"""One episode's FCD as highway positions, lane changes and vehicle ends, and its requested
+actions placed in bins of the highway position."""
+
+import bisect
+import math
+import statistics
+
+from .episode_input import ACTIONS, InputError, classify_lane, vehicle_class
+
+BIN_METRES = 25.0
+
+
+class Episode:
+    """One episode's FCD turned into highway positions, lane changes and ends of the vehicles."""
+
+    def __init__(self, name, vehicles, times, collisions=None):
+        self.name = name
+        self.times = times
+        self.dt = statistics.median(b - a for a, b in zip(times, times[1:])) if len(times) > 1 else 1.0
+        self.collisions_file = collisions is not None
+        self._lane_offsets(vehicles)
+        self.vehicles = {vid: self._track(vid, v) for vid, v in vehicles.items()}
+        self.num_lanes = 1 + max((lane for v in self.vehicles.values() for lane in v["lanes"] if lane is not None),
+                                 default=0)
+        self._ends()
+        self.collisions = [self._collision(c) for c in (collisions or [])]
+
+    def _lane_offsets(self, vehicles):
+        shifts = {}
+        for v in vehicles.values():
+            for _, lane_id, pos, x, _ in v["samples"]:
+                if classify_lane(lane_id)[0] == "highway":
+                    shifts.setdefault(lane_id, []).append(x - pos)
+        if not shifts:
+            raise InputError(f"{self.name}: no vehicle on a highway lane (highway_<k>_<i>) in fcd.xml")
+        medians = {lane: statistics.median(s) for lane, s in shifts.items()}
+        first = min(classify_lane(lane)[1] for lane in medians)
+        self.origin = min(m for lane, m in medians.items() if classify_lane(lane)[1] == first)
+        self.offsets = {lane: m - self.origin for lane, m in medians.items()}
+        self.last_edge = max(classify_lane(lane)[1] for lane in medians)
+
+    def position(self, lane_id, pos, x):
+        """The position along the highway (m), None on a ramp or an unknown road."""
+        kind = classify_lane(lane_id)[0]
+        if kind == "highway":
+            return pos + self.offsets[lane_id]
+        if kind == "junction":
+            return x - self.origin
+        return None
+
+    def _track(self, vid, v):
+        cls = vehicle_class(vid, v["type"])
+        t, y, lanes, changes = [], [], [], []
+        ramp, lane, last_highway = None, None, None
+        for time, lane_id, pos, x, speed in v["samples"]:
+            kind, edge, index = classify_lane(lane_id)
+            if kind == "ramp":
+                if ramp is None:
+                    ramp = edge
+                continue
+            p = self.position(lane_id, pos, x)
+            if p is None:
+                continue
+            if kind == "highway":
+                if lane is not None and index != lane:
+                    changes.append({"time": time, "position": p, "from": lane, "to": index})
+                lane = index
+                last_highway = (edge, pos, speed)
+            t.append(time)
+            y.append(p)
+            lanes.append(lane)  # None in a junction before any highway lane
+        return {"class": cls, "t": t, "y": y, "lanes": lanes, "changes": changes, "ramp": ramp,
+                "last_highway": last_highway, "last_time": v["samples"][-1][0],
+                "samples": v["samples"], "sample_times": [s[0] for s in v["samples"]]}
+
+    def _ends(self):
+        # How far the last highway edge reaches: the furthest lane position seen on it.
+        furthest = max((pos for v in self.vehicles.values() for _, lane_id, pos, _, _ in v["samples"]
+                        if classify_lane(lane_id)[:2] == ("highway", self.last_edge)), default=0.0)
+        end_time = self.times[-1] if self.times else 0.0
+        for v in self.vehicles.values():
+            cls = v["class"]
+            if v["ramp"] is not None:
+                if isinstance(cls, tuple):
+                    v["end"] = "own_ramp" if v["ramp"] == cls[1] else "wrong_ramp"
+                else:
+                    v["end"] = "ramp"
+            elif v["last_time"] >= end_time - 1e-9:
+                v["end"] = "on_road_at_end"
+            elif (v["last_highway"] is not None and v["last_highway"][0] == self.last_edge
+                  and v["last_highway"][1] >= furthest - max(5.0, 1.5 * v["last_highway"][2] * self.dt + 1.0)):
+                v["end"] = "road_end"
+            else:
+                v["end"] = "vanished"
+
+    def _collision(self, c):
+        time, collider, victim, lane_id, pos = c
+        kind, _, index = classify_lane(lane_id)
+        y = pos + self.offsets[lane_id] if lane_id in self.offsets else None
+        if y is None or kind != "highway":  # locate it by the collider's track instead
+            v = self.vehicles.get(collider)
+            y, index = None, None
+            if v and v["t"]:
+                i = min(range(len(v["t"])), key=lambda j: abs(v["t"][j] - time))
+                y, index = v["y"][i], v["lanes"][i]
+        return {"time": time, "collider": collider, "victim": victim, "lane": index, "position": y}
+
+    def ramp_junctions(self):
+        """{r: (start, end)}: the junction where off_ramp_r leaves, from the end of highway_r (the
+        furthest position seen on it) to the start of highway_(r+1); (start, start) without it."""
+        out = {}
+        for r in range(2):
+            ends = [self.position(lane, pos, x) for v in self.vehicles.values()
+                    for _, lane, pos, x, _ in v["samples"] if classify_lane(lane)[:2] == ("highway", r)]
+            starts = [off for lane, off in self.offsets.items() if classify_lane(lane)[1] == r + 1]
+            if ends:
+                out[r] = (max(ends), max(max(ends), min(starts)) if starts else max(ends))
+            elif starts:
+                out[r] = (min(starts), min(starts))
+        return out
+
+    def road_length(self):
+        """The furthest position seen on the highway."""
+        return max((y for v in self.vehicles.values() for y in v["y"]), default=1.0)
+
+    def sample_at(self, vid, time):
+        """The FCD sample (t, lane_id, pos, x, speed) of `vid` nearest `time`, None if there is
+        none within half a step."""
+        v = self.vehicles.get(vid)
+        if not v:
+            return None
+        ts = v["sample_times"]
+        i = bisect.bisect_left(ts, time)
+        best = min((j for j in (i - 1, i) if 0 <= j < len(ts)), key=lambda j: abs(ts[j] - time))
+        return v["samples"][best] if abs(ts[best] - time) <= 0.5 * self.dt + 1e-6 else None
+
+    def summary(self):
+        classes = [v["class"] for v in self.vehicles.values()]
+        avs = [c for c in classes if isinstance(c, tuple)]
+        changes = [(v["class"], c) for v in self.vehicles.values() for c in v["changes"]]
+        exits = {"av": dict.fromkeys(("own_ramp", "wrong_ramp", "road_end", "vanished", "on_road_at_end"), 0),
+                 "hv": dict.fromkeys(("road_end", "ramp", "vanished", "on_road_at_end"), 0)}
+        for v in self.vehicles.values():
+            exits["av" if isinstance(v["class"], tuple) else "hv"][v["end"]] += 1
+        return {
+            "episode": self.name,
+            "timesteps": len(self.times),
+            "time": [self.times[0], self.times[-1]] if self.times else None,
+            "lanes": self.num_lanes,
+            "vehicles": {"total": len(classes), "hv": classes.count("hv"), "av": len(avs),
+                         "av_ramp_0": avs.count(("av", 0)), "av_ramp_1": avs.count(("av", 1)),
+                         "other": classes.count("other")},
+            "lane_changes": {"total": len(changes),
+                             "av": sum(1 for cls, _ in changes if isinstance(cls, tuple)),
+                             "hv": sum(1 for cls, _ in changes if not isinstance(cls, tuple)),
+                             "left": sum(1 for _, c in changes if c["to"] > c["from"]),
+                             "right": sum(1 for _, c in changes if c["to"] < c["from"])},
+            "exits": exits,
+            "collisions": len(self.collisions) if self.collisions_file else None,
+            "vehicle_ends": {vid: v["end"] for vid, v in sorted(self.vehicles.items())},
+            "ramp_junctions": {f"off_ramp_{r}": [round(a, 3), round(b, 3)] for r, (a, b) in self.ramp_junctions().items()},
+        }
+
+
+def time_shift(episode, actions):
+    """How far actions.csv's clock is ahead of the FCD timestep that shows the state the action
+    was chosen in, in steps of the FCD: of 0, -dt and +dt the shift under which lane_before
+    disagrees least often with the FCD's highway lane (as a share of the rows compared; ties:
+    the first)."""
+    best, best_rate = 0.0, math.inf
+    for shift in (0.0, -episode.dt, episode.dt):
+        compared = differ = 0
+        for row in actions:
+            sample = episode.sample_at(row["vehicle"], row["time"] + shift) if row["lane_before"] is not None else None
+            kind, _, lane = classify_lane(sample[1]) if sample else (None, None, None)
+            if kind == "highway":
+                compared += 1
+                differ += lane != row["lane_before"]
+        if compared and differ / compared < best_rate:
+            best, best_rate = shift, differ / compared
+    return best
+
+
+def action_bins(episode, actions):
+    """The requests placed in 25 m bins of the highway position: {"applied": {action: [n per bin]},
+    "dropped": {...}} and the counts of the summary (totals, per non-empty bin, unmatched, the
+    time shift used)."""
+    nbins = max(1, math.ceil(episode.road_length() / BIN_METRES))
+    bins = {"applied": {a: [0] * nbins for a in ACTIONS}, "dropped": {a: [0] * nbins for a in ACTIONS}}
+    counts = {a: 0 for a in ACTIONS}
+    dropped = {a: 0 for a in ACTIONS}
+    unmatched = 0
+    shift = time_shift(episode, actions)
+    for row in actions:
+        a = row["requested"]
+        counts[a] += 1
+        if not row["applied"]:
+            dropped[a] += 1
+        sample = episode.sample_at(row["vehicle"], row["time"] + shift)
+        position = episode.position(*sample[1:4]) if sample else None
+        if position is None:
+            unmatched += 1
+            continue
+        b = min(nbins - 1, max(0, int(position // BIN_METRES)))
+        bins["applied" if row["applied"] else "dropped"][a][b] += 1
+    by_bin = []
+    for b in range(nbins):
+        n = {a: bins["applied"][a][b] + bins["dropped"][a][b] for a in ACTIONS}
+        if sum(n.values()):
+            by_bin.append({"from": b * BIN_METRES, "to": (b + 1) * BIN_METRES, **n,
+                           "dropped": sum(bins["dropped"][a][b] for a in ACTIONS)})
+    total = {"total": len(actions), **counts, "dropped": sum(dropped.values()),
+             "dropped_by_action": dropped, "unmatched": unmatched, "time_shift": round(shift, 9), "by_bin": by_bin}
+    return bins, total
