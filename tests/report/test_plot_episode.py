@@ -19,10 +19,9 @@ fresh directory under WORK_DIR (default TMPDIR), removed at the end.
 import csv
 import json
 import os
-import shutil
 import subprocess
-import sys
-import tempfile
+
+from fresh_dir import run_checks
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 SPEED, DT, END = 10.0, 1.0, 60  # m/s, s, the last timestep
@@ -284,20 +283,5 @@ def check_errors(script, tmp):
     expect_error(script, "one episode's folder", f, "--episode", "1")
 
 
-def main():
-    # A directory of this process's own (under TMPDIR unless one is given), removed at the end.
-    script = sys.argv[1]
-    work = sys.argv[2] if len(sys.argv) > 2 else tempfile.gettempdir()
-    os.makedirs(work, exist_ok=True)
-    tmp = tempfile.mkdtemp(prefix="plot-episode-", dir=work)
-    try:
-        check_episode_folder(script, tmp)
-        check_run_folder(script, tmp)
-        check_errors(script, tmp)
-    finally:
-        shutil.rmtree(tmp)
-    print("plot-episode test: ok")
-
-
 if __name__ == "__main__":
-    main()
+    run_checks("plot-episode-", [check_episode_folder, check_run_folder, check_errors], "plot-episode test: ok")
