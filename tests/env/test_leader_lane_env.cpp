@@ -98,7 +98,7 @@ TEST_CASE("the shared reward is the fraction of present AVs that follow their le
   CHECK(env.step(a).reward == doctest::Approx(static_cast<double>(present - 1) / present));
 }
 
-TEST_CASE("AVs leave after their stay; an AV that left is an empty slot") {
+TEST_CASE("AVs leave after their stay, an AV that left is an empty slot") {
   Env env(grl::LeaderLaneOptions{1, 6, 0});
   bool saw_exit_midway = false;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {

@@ -158,7 +158,7 @@ TEST_CASE("rows past a smaller batch are zero, and backward checks its rows") {
   CHECK_THROWS_WITH_AS(net.backward(short_dq), doctest::Contains("dq has 39 rows"), std::invalid_argument);
 }
 
-TEST_CASE("make_batch keeps the form the graph layer reads; a batch without it is rejected") {
+TEST_CASE("make_batch keeps the form the graph layer reads, a batch without it is rejected") {
   static_assert(Plain::adjacency_forms == AdjacencyForms::dense);
   Rng rng(13);
   auto batch = Plain::make_batch(1);

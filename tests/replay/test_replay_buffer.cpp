@@ -96,7 +96,7 @@ TEST_CASE("round trip: every stored state and transition comes back exactly") {
   }
 }
 
-TEST_CASE("per-slot rewards: stored as float and sampled; a shared reward fills every slot") {
+TEST_CASE("per-slot rewards: stored as float and sampled, a shared reward fills every slot") {
   grl::Rng rng(11);
   Buffer buf(10);
   const Obs s0 = random_obs(rng), s1 = random_obs(rng), s2 = random_obs(rng);

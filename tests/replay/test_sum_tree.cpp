@@ -43,7 +43,7 @@ TEST_CASE("sum tree: the total, and find() by prefix sums, skipping zero weights
   CHECK(tree.get(4) == 0.0);
 }
 
-TEST_CASE("sum tree: growth by doubling, only for nonzero weights; a rebuilt tree samples the same") {
+TEST_CASE("sum tree: growth by doubling, only for nonzero weights, a rebuilt tree samples the same") {
   grl::SumTree tree(1000);
   tree.set(999, 0.0);
   CHECK(tree.leaves() == 0);  // a zero needs no storage

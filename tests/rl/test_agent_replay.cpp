@@ -156,7 +156,7 @@ TEST_CASE("prioritized replay: each replayed transition's priority becomes (max 
   CHECK(agent.sampler().max_priority() >= 1.0);
 }
 
-TEST_CASE_TEMPLATE("prioritized replay and n-step returns: same seed, same run; and another run than uniform", Agent,
+TEST_CASE_TEMPLATE("prioritized replay and n-step returns: same seed, same run, and another run than uniform", Agent,
                    SmallD3QN, PerD3QN) {
   grl::AgentParameters p = fast_parameters(4);
   p.n_step = 3;

@@ -82,7 +82,7 @@ TEST_CASE("the summary is the episode's steps, summed reward and how it ended") 
   CHECK(rule.observed == steps);
 }
 
-TEST_CASE("greedy episodes observe nothing; the hook sees every stage in order") {
+TEST_CASE("greedy episodes observe nothing, the hook sees every stage in order") {
   Env env;
   AlwaysRight rule;
   Recorder greedy;
@@ -99,7 +99,7 @@ TEST_CASE("greedy episodes observe nothing; the hook sees every stage in order")
   CHECK(learning.stages[4] == "act");
 }
 
-TEST_CASE("per-agent rewards reach the agent's per-slot observe; the shared signal ignores them") {
+TEST_CASE("per-agent rewards reach the agent's per-slot observe, the shared signal ignores them") {
   const grl::AgentParameters p = fast_parameters(6);
   SmallDQN per_slot(p), by_hand(p), shared(p), shared_by_hand(p);
   SplitEnv e1, e2, e3, e4;

@@ -118,7 +118,7 @@ TEST_CASE("squared TD loss: mean over present AV slots, gradient only at the tak
   CHECK(dq.row(5).isZero());
 }
 
-TEST_CASE("importance weights scale each graph's loss terms and gradients; all 1 is the unweighted loss") {
+TEST_CASE("importance weights scale each graph's loss terms and gradients, all 1 is the unweighted loss") {
   Tiny t;
   std::array<double, 6> y{0, 2.5, 1, 0, -2, 0};
   // δ as above: graph 0 holds (0,1) −0.5 and (0,2) 2; graph 1 holds (1,1) 1. Weights 0.5, 1.

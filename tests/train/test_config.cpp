@@ -130,7 +130,7 @@ TEST_CASE("to_json and make_config round-trip every value exactly") {
   CHECK(b.scenario.agent_exit_bonus == 2.5);
 }
 
-TEST_CASE("defaults: train without, test with the safety filter; team reward; the paper's network") {
+TEST_CASE("defaults: train without, test with the safety filter, team reward, the paper's network") {
   const TrainConfig c = make_config(nullptr, {}, "w", limits);
   CHECK(c.train_mode == grl::sumo::ControlMode::rl);
   CHECK(c.test_mode == grl::sumo::ControlMode::rl_safe);

@@ -141,7 +141,7 @@ TEST_CASE("--trajectories writes SUMO's FCD output and the actions of every pres
   }
 }
 
-TEST_CASE("a baseline evaluates without a checkpoint; an agent needs one") {
+TEST_CASE("a baseline evaluates without a checkpoint, an agent needs one") {
   const fs::path dir = fresh_dir("eval_baseline");
   write_text(dir / "config.json", small_config(dir / "sumo"));
   const Outcome rule = run_grl_train({"--config", (dir / "config.json").string(), "--algo", "rule", "--eval",
