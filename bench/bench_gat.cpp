@@ -83,10 +83,8 @@ void sage(benchmark::State& state, int n, bool backward) {
 // ---- a D3QN agent with a graph-attention block ------------------------------------------
 
 constexpr int N = grl_bench::ramp_slots;
-struct GatArchitecture : grl::ReferenceArchitecture {
-  using graph_conv = grl::GraphAttention<32, 4, grl::ReLU, grl::Mean>;
-};
-using GatD3QN = grl::D3QNAgent<N, grl_bench::ramp_features, 3, float, GatArchitecture>;
+// grl::GatArchitecture: GraphAttention<32, 4, ReLU, Mean> in the reference network's graph_conv slot.
+using GatD3QN = grl::D3QNAgent<N, grl_bench::ramp_features, 3, float, grl::GatArchitecture>;
 
 // Nominal FLOP of one 40-node forward, every row computed (as bench_agent.cpp's count for
 // the GCN network): encoder 8→32→32, attention 32 → 4 heads x 32 (Mean) with dense 40 x 40

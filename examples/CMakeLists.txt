@@ -56,7 +56,9 @@ endforeach()
 # Needs libsumo (grl::sumo), CLI11 and nlohmann-json (cmake/GrlSuite.cmake).
 grl_train_missing(_grl_train_missing)
 if(NOT _grl_train_missing)
-  add_executable(grl-train grl-train/main.cpp)
+  # One translation unit per network's agents (grl-train/network_runs.hpp): they compile in parallel.
+  add_executable(grl-train grl-train/main.cpp grl-train/network_gcn.cpp grl-train/network_gcn_self_loops.cpp
+                           grl-train/network_gat.cpp grl-train/network_sage.cpp)
   target_link_libraries(grl-train PRIVATE grl::grl grl::sumo CLI11::CLI11
                         nlohmann_json::nlohmann_json)
   grl_fast_target(grl-train)

@@ -4,6 +4,7 @@
 // the agent's interface, so that they run through the same loop and logs.
 
 #include "config.hpp"
+#include "network_runs.hpp"
 
 #include <grl/io/checkpoint.hpp>
 #include <grl/rl/agent.hpp>
@@ -133,20 +134,26 @@ decltype(auto) with_replay(Algo algo, ReplayKind replay, F&& f) {
 }
 
 /// Calls `f(std::type_identity<Policy>{})` with the policy type of `algo` for environment
-/// `Env` (the agents on the network `arch` names, drawing their batches as `replay` says),
-/// returning what `f` returns.
-template <class Env, class F>
-decltype(auto) with_policy(Algo algo, NetworkArchitecture arch, ReplayKind replay, F&& f) {
-  constexpr int N = Env::num_nodes, Fe = Env::num_features;
-  switch (algo) {
-    case Algo::rule:
-    case Algo::rule_reference: return f(std::type_identity<RulePolicy<N, Fe>>{});
-    case Algo::always_right: return f(std::type_identity<AlwaysRightPolicy<N, Fe>>{});
-    case Algo::random: return f(std::type_identity<RandomPolicy<N, Fe>>{});
-    default: break;
+/// `Env`: an agent on the network `Net` names, drawing its batches as `replay` says, or (gcn
+/// only; see agent_network) a baseline. Returns what `f` returns. Each Net instantiates only
+/// its own agents, so that the networks compile in separate translation units.
+template <class Env, AgentNetwork Net, class F>
+decltype(auto) with_policy(Algo algo, ReplayKind replay, F&& f) {
+  if constexpr (Net == AgentNetwork::gcn) {
+    constexpr int N = Env::num_nodes, Fe = Env::num_features;
+    switch (algo) {
+      case Algo::rule:
+      case Algo::rule_reference: return f(std::type_identity<RulePolicy<N, Fe>>{});
+      case Algo::always_right: return f(std::type_identity<AlwaysRightPolicy<N, Fe>>{});
+      case Algo::random: return f(std::type_identity<RandomPolicy<N, Fe>>{});
+      default: break;
+    }
+    return with_replay<Env, ReferenceArchitecture>(algo, replay, std::forward<F>(f));
+  } else {
+    using Arch = std::conditional_t<Net == AgentNetwork::gcn_self_loops, SelfLoopArchitecture,
+                                    std::conditional_t<Net == AgentNetwork::gat, GatArchitecture, SageArchitecture>>;
+    return with_replay<Env, Arch>(algo, replay, std::forward<F>(f));
   }
-  if (arch == NetworkArchitecture::self_loops) return with_replay<Env, SelfLoopArchitecture>(algo, replay, std::forward<F>(f));
-  return with_replay<Env, ReferenceArchitecture>(algo, replay, std::forward<F>(f));
 }
 
 }  // namespace grl::train

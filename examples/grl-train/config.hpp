@@ -50,6 +50,17 @@ inline constexpr std::array<std::string_view, 2> reward_assignment_names{"team",
 enum class NetworkArchitecture : std::uint8_t { reference, self_loops };
 inline constexpr std::array<std::string_view, 2> architecture_names{"reference", "self_loops"};
 
+/// The agents' graph layer: the paper's GCN (ReferenceArchitecture, or SelfLoopArchitecture
+/// with architecture=self_loops), graph attention (GatArchitecture) or GraphSAGE
+/// (SageArchitecture); grl/rl/q_network.hpp.
+enum class GraphLayer : std::uint8_t { gcn, gat, sage };
+inline constexpr std::array<std::string_view, 3> graph_layer_names{"gcn", "gat", "sage"};
+
+inline std::string_view to_string(GraphLayer l) {
+  const auto i = static_cast<std::size_t>(l);
+  return i < graph_layer_names.size() ? graph_layer_names[i] : std::string_view("unknown");
+}
+
 /// How the agents draw their batches: uniformly (the paper's) or by prioritized replay (its
 /// α, β and ε are the agent's priority_* keys).
 enum class ReplayKind : std::uint8_t { uniform, prioritized };
@@ -80,6 +91,7 @@ struct TrainConfig {
   sumo::ControlMode test_mode = sumo::ControlMode::rl_safe;
   RewardAssignment reward_assignment = RewardAssignment::team;
   NetworkArchitecture architecture = NetworkArchitecture::reference;
+  GraphLayer graph_layer = GraphLayer::gcn;
   ReplayKind replay = ReplayKind::uniform;
   /// The run's seed: the agent's streams and every episode's SUMO seed derive from it.
   std::uint64_t seed = 1;
@@ -99,6 +111,7 @@ void for_each_field(C& c, Visitor&& v) {
   v.choice("test_mode", c.test_mode, control_mode_names);
   v.choice("reward_assignment", c.reward_assignment, reward_assignment_names);
   v.choice("architecture", c.architecture, architecture_names);
+  v.choice("graph_layer", c.graph_layer, graph_layer_names);
   v.choice("replay", c.replay, replay_names);
   v.integer("seed", c.seed, IntRange::at_least(0));
   v.nested("scenario", c.scenario);
@@ -159,6 +172,13 @@ inline void validate(const TrainConfig& c, const ConfigLimits& limits = {}) {
   } catch (const ParameterError& e) {
     throw config_error(e, "scenario.");
   }
+  // self_loops is the GCN's graph-blind ablation; attention already weighs the node itself
+  // and SAGE has a root weight for it, so neither has a "self only" variant to name.
+  if (c.architecture == NetworkArchitecture::self_loops && c.graph_layer != GraphLayer::gcn)
+    throw ConfigError("architecture", "key 'architecture' = \"self_loops\" with key 'graph_layer' = \"" +
+                                          std::string(to_string(c.graph_layer)) +
+                                          "\": self_loops is the GCN's graph-blind ablation; expected "
+                                          "architecture \"reference\" or graph_layer \"gcn\"");
   const auto& a = c.agent;
   if (a.replay_start_size > a.replay_capacity)  // the library allows it; a training run would never learn
     throw ConfigError("replay_start_size",

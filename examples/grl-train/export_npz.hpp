@@ -27,6 +27,7 @@
 
 #include "agents.hpp"
 #include "config.hpp"
+#include "network_runs.hpp"
 #include "network_arrays.hpp"
 #include "run.hpp"
 
@@ -62,19 +63,30 @@ inline void export_npz(const std::filesystem::path& checkpoint, const std::files
     std::ifstream in(config_path);
     if (!in)
       throw ConfigError("", "cannot open '" + config_path.string() + "', the configuration of the run of checkpoint '" +
-                                checkpoint.string() + "' (--export reads its algo and architecture)");
+                                checkpoint.string() + "' (--export reads its algo, architecture and graph_layer)");
     std::stringstream text;
     text << in.rdbuf();
     const json file = parse_config_text(text.str(), "config file '" + config_path.string() + "'");
     cfg = make_config(&file, {}, (checkpoint.parent_path() / "sumo").string());
   }
   const std::string algo(to_string(cfg.algo));
-  const std::string architecture(architecture_names[static_cast<std::size_t>(cfg.architecture)]);
   if (is_baseline(cfg.algo))
     throw UsageError("checkpoint '" + checkpoint.string() + "' is of a run of the baseline '" + algo + "' (" +
                      config_path.string() + "), which has no Q-network to export; expected a run of dqn, "
                      "double_dqn, dueling_dqn or d3qn");
-  with_policy<Environment>(cfg.algo, cfg.architecture, cfg.replay, [&]<class Agent>(std::type_identity<Agent>) {
+  with_agent_network(cfg, [&](auto net) {
+    NetworkRuns<decltype(net)::value>::export_network(cfg, reader, checkpoint, config_path, npz, quiet);
+  });
+}
+
+template <AgentNetwork Kind>
+void NetworkRuns<Kind>::export_network(const TrainConfig& cfg, const io::CheckpointReader& reader,
+                                       const std::filesystem::path& checkpoint,
+                                       const std::filesystem::path& config_path, const std::filesystem::path& npz,
+                                       bool quiet) {
+  const std::string algo(to_string(cfg.algo));
+  const std::string architecture(architecture_names[static_cast<std::size_t>(cfg.architecture)]);
+  with_policy<Environment, Kind>(cfg.algo, cfg.replay, [&]<class Agent>(std::type_identity<Agent>) {
     if constexpr (requires { typename Agent::network_type; }) {
       using Net = typename Agent::network_type;
       Net net(1, 0);
@@ -95,6 +107,7 @@ inline void export_npz(const std::filesystem::path& checkpoint, const std::files
       meta["grl_version"] = version_string;
       meta["algo"] = algo;
       meta["architecture"] = architecture;
+      meta["graph_layer"] = std::string(to_string(cfg.graph_layer));
       meta["head"] = std::is_same_v<typename Net::head_type, DuelingHead<Net::num_actions>> ? "dueling" : "plain";
       meta["num_nodes"] = Net::num_nodes;
       meta["num_features"] = Net::num_features;
@@ -116,9 +129,9 @@ inline void export_npz(const std::filesystem::path& checkpoint, const std::files
         throw std::runtime_error("cannot write --npz '" + npz.string() + "': " + e.what());
       }
       if (!quiet)
-        std::cout << "grl-train: wrote the online network of " << algo << " (" << architecture << ", " << steps
-                  << " steps) from " << checkpoint.string() << " to " << npz.string() << ": " << w.size()
-                  << " arrays\n";
+        std::cout << "grl-train: wrote the online network of " << algo << " (" << to_string(cfg.graph_layer) << ", "
+                  << architecture << ", " << steps << " steps) from " << checkpoint.string() << " to " << npz.string()
+                  << ": " << w.size() << " arrays\n";
     }
   });
 }

@@ -5,6 +5,7 @@
 #include "config.hpp"
 #include "episode_row.hpp"
 #include "agents.hpp"
+#include "network_runs.hpp"
 #include "progress.hpp"
 #include "run_files.hpp"
 #include "train_loop.hpp"
@@ -68,10 +69,10 @@ inline void prepare_resumed_run(const TrainConfig& cfg, const RunOptions& opts) 
 /// The environment grl-train runs: the paper's ramp scenario (20 HVs, 20 AVs, 3 lanes).
 using Environment = sumo::RampEnvironment<sumo::PaperRampSizes>;
 
-/// The whole run; returns the exit status.
-inline int run(const TrainConfig& cfg, const RunOptions& opts) {
+template <AgentNetwork Net>
+int NetworkRuns<Net>::train(const TrainConfig& cfg, const RunOptions& opts) {
   Progress progress(Progress::detect(opts.quiet), cfg.episodes + cfg.test_episodes);
-  return with_policy<Environment>(cfg.algo, cfg.architecture, cfg.replay, [&]<class Policy>(std::type_identity<Policy>) {
+  return with_policy<Environment, Net>(cfg.algo, cfg.replay, [&]<class Policy>(std::type_identity<Policy>) {
     TrainLoop<Environment, Policy> loop(cfg, opts.out, opts.checkpoint_every, opts.stop_after, progress);
     loop.record_trajectories(opts.trajectories);
     if (opts.resume.empty()) {
@@ -84,6 +85,28 @@ inline int run(const TrainConfig& cfg, const RunOptions& opts) {
   });
 }
 
+template <AgentNetwork Net>
+int NetworkRuns<Net>::eval(const TrainConfig& cfg, const RunOptions& opts, const std::filesystem::path& checkpoint) {
+  Progress progress(Progress::detect(opts.quiet), cfg.test_episodes);
+  return with_policy<Environment, Net>(cfg.algo, cfg.replay, [&]<class Policy>(std::type_identity<Policy>) {
+    TrainLoop<Environment, Policy> loop(cfg, opts.out, 0, 0, progress);
+    if (!checkpoint.empty()) loop.load_policy(checkpoint);  // before anything is written
+    prepare_new_run(cfg, opts, Environment::num_av, libsumo::Simulation::getVersion().second);
+    const auto meta_path = opts.out / "meta.json";
+    ordered_json meta = read_json_file(meta_path);
+    meta["evaluates"] =
+        checkpoint.empty() ? ordered_json(nullptr) : ordered_json(std::filesystem::absolute(checkpoint).string());
+    write_json_atomic(meta_path, meta);
+    loop.record_trajectories(opts.trajectories);
+    return loop.evaluate();
+  });
+}
+
+/// The whole run; returns the exit status.
+inline int run(const TrainConfig& cfg, const RunOptions& opts) {
+  return with_agent_network(cfg, [&](auto net) { return NetworkRuns<decltype(net)::value>::train(cfg, opts); });
+}
+
 /// grl-train --eval: greedy episodes of a trained policy (loaded from `checkpoint`) or of a
 /// baseline (no checkpoint) into a new output directory; the checkpoint's run is only read.
 inline int run_eval(const TrainConfig& cfg, const RunOptions& opts, const std::filesystem::path& checkpoint) {
@@ -94,18 +117,8 @@ inline int run_eval(const TrainConfig& cfg, const RunOptions& opts, const std::f
       throw UsageError("--out '" + opts.out.string() + "' is the directory of the checkpoint's run; an evaluation "
                        "writes into a new directory and never touches the training run");
   }
-  Progress progress(Progress::detect(opts.quiet), cfg.test_episodes);
-  return with_policy<Environment>(cfg.algo, cfg.architecture, cfg.replay, [&]<class Policy>(std::type_identity<Policy>) {
-    TrainLoop<Environment, Policy> loop(cfg, opts.out, 0, 0, progress);
-    if (!checkpoint.empty()) loop.load_policy(checkpoint);  // before anything is written
-    prepare_new_run(cfg, opts, Environment::num_av, libsumo::Simulation::getVersion().second);
-    const auto meta_path = opts.out / "meta.json";
-    ordered_json meta = read_json_file(meta_path);
-    meta["evaluates"] = checkpoint.empty() ? ordered_json(nullptr) : ordered_json(fs::absolute(checkpoint).string());
-    write_json_atomic(meta_path, meta);
-    loop.record_trajectories(opts.trajectories);
-    return loop.evaluate();
-  });
+  return with_agent_network(cfg,
+                            [&](auto net) { return NetworkRuns<decltype(net)::value>::eval(cfg, opts, checkpoint); });
 }
 
 }  // namespace grl::train

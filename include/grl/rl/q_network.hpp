@@ -7,7 +7,9 @@
 #include <grl/nn/chain.hpp>
 #include <grl/nn/concepts.hpp>
 #include <grl/nn/dense.hpp>
+#include <grl/nn/graph_attention.hpp>
 #include <grl/nn/graph_conv.hpp>
+#include <grl/nn/graph_sage.hpp>
 #include <grl/nn/parameter_store.hpp>
 #include <grl/nn/random.hpp>
 #include <grl/rl/heads.hpp>
@@ -43,6 +45,21 @@ struct ReferenceArchitecture {
 /// the graph contributes.
 struct SelfLoopArchitecture : ReferenceArchitecture {
   using graph_conv = GraphConv<32, ReLU, NoBias, SelfLoopAggregation>;
+};
+
+/// The reference network with graph attention in place of the GCN: four heads of 32 columns
+/// each, averaged (PyG's GATConv with concat=False, bias on), ReLU after; everything else as
+/// in ReferenceArchitecture, so the block stays 32 wide. Each AV weighs itself and its
+/// neighbours by learned scores instead of the fixed 1/sqrt(d_i d_j).
+struct GatArchitecture : ReferenceArchitecture {
+  using graph_conv = GraphAttention<32, 4, ReLU, Mean>;
+};
+
+/// The reference network with GraphSAGE in place of the GCN: 32 -> 32, PyG SAGEConv's
+/// defaults (mean over the neighbours, a separate root weight for the node itself, bias),
+/// ReLU after.
+struct SageArchitecture : ReferenceArchitecture {
+  using graph_conv = GraphSage<32>;
 };
 
 template <class T>
