@@ -22,13 +22,22 @@ The network, as grl computes it (include/grl/rl/q_network.hpp, docs/semantics.md
                                             degree-0 nodes (empty slots) are 0, never NaN
   g  = act(graph_conv(Â e))                 aggregation "dense"/"csr": Â e; "self_loops": e_i
                                             where Â_ii != 0, else 0 (the graph-blind ablation)
+     or graph attention (kind graph_attention, PyG GATConv: per head α_ij = softmax_j
+     LeakyReLU_0.2(a_dst·W e_i + a_src·W e_j) over N(i) = {j : A_ij != 0}, heads concatenated
+     or averaged, + bias, act)
+     or GraphSAGE (kind graph_sage, PyG SAGEConv: lin_l(mean or sum of e_j, j in N(i), j != i)
+     + lin_r(e_i), optionally L2-normalised, act)
+                                            either: rows with an empty adjacency row (empty
+                                            slots) are exactly 0
   g  = graph_fc(g)
   h  = policy([g, e])                       concatenation: graph block first, then the encoder
   Q  = head(h)                              plain: Linear; dueling: V + A - mean(A)
   Q  = Q * mask                             rows of slots with mask 0 are 0
 
 Array names and shapes (PyTorch's orientation, weight Out x In): encoder.<i>.weight/bias,
-graph_conv.weight (+ .bias), graph_fc.<i>.weight/bias, policy.<i>.weight/bias, head.weight/bias
+graph_conv.weight (+ .bias) (GCN), graph_conv.lin.weight, .att_src, .att_dst (1, H, C), .bias
+(attention), graph_conv.lin_l.weight/bias, .lin_r.weight (SAGE), graph_fc.<i>.weight/bias,
+policy.<i>.weight/bias, head.weight/bias
 or head.value.weight/bias and head.advantage.weight/bias; meta.json (uint8, JSON) describes
 the layers; example.features, example.adjacency, example.mask, example.q are the check batch.
 """
@@ -67,6 +76,88 @@ class DuelingHead(torch.nn.Module):
         return self.value(h) + adv - adv.mean(dim=-1, keepdim=True)
 
 
+class GraphConv(torch.nn.Linear):
+    """grl's GraphConv: act(Linear(Â x)), or the self-loops ablation (x_i where Â_ii != 0)."""
+
+    def __init__(self, layer):
+        super().__init__(layer["in"], layer["out"], bias=layer["bias"])
+        self.act = ACTIVATIONS[layer["activation"]]
+        self.self_loops = layer["aggregation"] == "self_loops"
+
+    def forward(self, x, adjacency):
+        a_hat = gcn_norm(adjacency, x.dtype)
+        if self.self_loops:
+            h = x * (torch.diagonal(a_hat, dim1=-2, dim2=-1) != 0).unsqueeze(-1).to(x.dtype)
+        else:
+            h = a_hat @ x
+        return self.act(super().forward(h))
+
+
+def keep_present(y, adjacency):
+    """y with the rows of nodes without any adjacency entry (empty slots) set to exactly 0."""
+    return y * (adjacency != 0).any(dim=-1).unsqueeze(-1).to(y.dtype)
+
+
+class GraphAttention(torch.nn.Module):
+    """PyG's GATConv (negative slope 0.2, no dropout, the adjacency's own self-loops) + act."""
+
+    def __init__(self, layer):
+        super().__init__()
+        self.heads, self.concat = layer["heads"], layer["combine"] == "concat"
+        if layer["combine"] not in ("concat", "mean"):
+            raise BadFile(f"meta.json: graph_conv combine {layer['combine']!r}, expected concat or mean")
+        self.width = layer["out"] // self.heads if self.concat else layer["out"]
+        self.lin = torch.nn.Linear(layer["in"], self.heads * self.width, bias=False)
+        self.att_src = torch.nn.Parameter(torch.zeros(1, self.heads, self.width))
+        self.att_dst = torch.nn.Parameter(torch.zeros(1, self.heads, self.width))
+        self.bias = torch.nn.Parameter(torch.zeros(layer["out"])) if layer["bias"] else None
+        self.act = ACTIVATIONS[layer["activation"]]
+
+    def forward(self, x, adjacency):
+        b, n, _ = x.shape
+        xp = self.lin(x).view(b, n, self.heads, self.width)
+        src = (xp * self.att_src).sum(-1)  # [B, N, H]
+        dst = (xp * self.att_dst).sum(-1)
+        logits = torch.nn.functional.leaky_relu(dst.unsqueeze(2) + src.unsqueeze(1), 0.2)  # [B, i, j, H]
+        edge = (adjacency != 0).unsqueeze(-1)
+        alpha = torch.softmax(logits.masked_fill(~edge, float("-inf")), dim=2)
+        alpha = torch.where(edge, alpha, torch.zeros_like(alpha))  # empty rows: NaN -> 0
+        out = torch.einsum("bijh,bjhc->bihc", alpha, xp)
+        out = out.reshape(b, n, self.heads * self.width) if self.concat else out.mean(dim=2)
+        if self.bias is not None:
+            out = out + self.bias
+        return keep_present(self.act(out), adjacency)
+
+
+class GraphSage(torch.nn.Module):
+    """PyG's SAGEConv on the graph without self-loops (the node enters through lin_r) + act."""
+
+    def __init__(self, layer):
+        super().__init__()
+        if layer["reduce"] not in ("mean", "sum"):
+            raise BadFile(f"meta.json: graph_conv reduce {layer['reduce']!r}, expected mean or sum")
+        self.mean, self.normalize = layer["reduce"] == "mean", layer["normalize"]
+        self.lin_l = torch.nn.Linear(layer["in"], layer["out"], bias=layer["bias"])
+        self.lin_r = torch.nn.Linear(layer["in"], layer["out"], bias=False) if layer["root"] else None
+        self.act = ACTIVATIONS[layer["activation"]]
+
+    def forward(self, x, adjacency):
+        eye = torch.eye(adjacency.shape[-1], dtype=torch.bool)
+        neighbours = ((adjacency != 0) & ~eye).to(x.dtype)
+        h = neighbours @ x
+        if self.mean:
+            h = h / neighbours.sum(dim=-1, keepdim=True).clamp(min=1)
+        z = self.lin_l(h)
+        if self.lin_r is not None:
+            z = z + self.lin_r(x)
+        if self.normalize:
+            z = z / z.norm(dim=-1, keepdim=True).clamp(min=1e-12)
+        return keep_present(self.act(z), adjacency)
+
+
+GRAPH_LAYERS = {"graph_conv": GraphConv, "graph_attention": GraphAttention, "graph_sage": GraphSage}
+
+
 class GrlQNetwork(torch.nn.Module):
     """grl's GraphQNetwork from the `layers` list of meta.json."""
 
@@ -78,9 +169,12 @@ class GrlQNetwork(torch.nn.Module):
         if len(blocks["graph_conv"]) != 1 or len(blocks["head"]) != 1:
             raise BadFile("meta.json: expected one graph_conv and one head layer")
         conv, head = blocks["graph_conv"][0], blocks["head"][0]
-        if conv.get("aggregation") not in AGGREGATIONS:
+        if conv.get("kind") not in GRAPH_LAYERS:
+            raise BadFile(f"meta.json: graph_conv kind {conv.get('kind')!r}, expected one of {tuple(GRAPH_LAYERS)}")
+        aggregations = AGGREGATIONS if conv["kind"] == "graph_conv" else AGGREGATIONS[:2]
+        if conv.get("aggregation") not in aggregations:
             raise BadFile(f"meta.json: graph_conv aggregation {conv.get('aggregation')!r}, "
-                          f"expected one of {AGGREGATIONS}")
+                          f"expected one of {aggregations}")
         for layer in layers:
             if layer["activation"] not in ACTIVATIONS:
                 raise BadFile(f"meta.json: layer {layer['name']}: activation {layer['activation']!r}, "
@@ -90,7 +184,10 @@ class GrlQNetwork(torch.nn.Module):
             return torch.nn.ModuleList(torch.nn.Linear(l["in"], l["out"], bias=l["bias"]) for l in block)
 
         self.encoder = linears(blocks["encoder"])
-        self.graph_conv = torch.nn.Linear(conv["in"], conv["out"], bias=conv["bias"])
+        try:
+            self.graph_conv = GRAPH_LAYERS[conv["kind"]](conv)
+        except KeyError as e:
+            raise BadFile(f"meta.json: graph_conv layer without {e}") from e
         self.graph_fc = linears(blocks["graph_fc"])
         self.policy = linears(blocks["policy"])
         if head["kind"] == "dueling_head":
@@ -100,7 +197,6 @@ class GrlQNetwork(torch.nn.Module):
         else:
             raise BadFile(f"meta.json: head kind {head['kind']!r}, expected dense or dueling_head")
         self.activations = {l["name"]: ACTIVATIONS[l["activation"]] for l in layers}
-        self.aggregation = conv["aggregation"]
 
     def _chain(self, name, modules, x):
         for i, m in enumerate(modules):
@@ -109,13 +205,8 @@ class GrlQNetwork(torch.nn.Module):
 
     def forward(self, features, adjacency, mask):
         """Q [B, N, A] of a batch: features [B, N, F], adjacency [B, N, N] (0/1), mask [B, N]."""
-        a_hat = gcn_norm(adjacency, features.dtype)
         e = self._chain("encoder", self.encoder, features)
-        if self.aggregation == "self_loops":
-            h = e * (torch.diagonal(a_hat, dim1=-2, dim2=-1) != 0).unsqueeze(-1).to(e.dtype)
-        else:
-            h = a_hat @ e
-        g = self.activations["graph_conv"](self.graph_conv(h))
+        g = self.graph_conv(e, adjacency)
         g = self._chain("graph_fc", self.graph_fc, g)
         h = self._chain("policy", self.policy, torch.cat([g, e], dim=-1))
         q = self.activations["head"](self.head(h))
@@ -191,7 +282,7 @@ def main():
     scale = max(1.0, q_grl.abs().max().item())
     agents = int(mask.sum().item())
     ok = err <= args.tolerance * scale
-    print(f"{meta['algo']} ({meta['architecture']}, {meta['head']} head): max |Q_torch - Q_grl| = {err:.3g} "
+    print(f"{meta['algo']} ({meta.get('graph_layer', 'gcn')}, {meta['architecture']}, {meta['head']} head): max |Q_torch - Q_grl| = {err:.3g} "
           f"over {q.shape[0]} graphs, {agents} agent rows (tolerance {args.tolerance:g} x {scale:.3g}): "
           + ("ok" if ok else "MISMATCH"))
     return 0 if ok else 1

@@ -4,13 +4,19 @@
 // PyTorch module.
 //
 // The run's config.json (beside the checkpoint) names the agent (`algo`) and the network
-// (`architecture`); the checkpoint must hold that network (its shape signature) and that
+// (`graph_layer`, `architecture`); the checkpoint must hold that network (its shape signature) and that
 // agent's target rule. Arrays, float32, in PyTorch's nn.Linear orientation (weight Out x In,
 // bias Out; made by network_arrays.hpp), named after the blocks of GraphQNetwork's shape
 // signature, layers of a block counted from 0 (widths of the reference network):
 //
 //   encoder.<i>.weight, encoder.<i>.bias      the per-node encoder (F -> 32 -> 32)
 //   graph_conv.weight (+ graph_conv.bias)     the graph convolution (no bias in the paper)
+//   graph_conv.lin.weight, graph_conv.att_src, graph_conv.att_dst, graph_conv.bias
+//                                             ... or graph attention (PyG GATConv's names;
+//                                             att_* (1, H, C), lin.weight H*C x In)
+//   graph_conv.lin_l.weight, graph_conv.lin_l.bias, graph_conv.lin_r.weight
+//                                             ... or GraphSAGE (PyG SAGEConv's names: lin_l
+//                                             the neighbours' mean, lin_r the node itself)
 //   graph_fc.<i>.weight, graph_fc.<i>.bias    the FC after it
 //   policy.<i>.weight, policy.<i>.bias        the policy MLP over [graph block, encoder]
 //   head.weight, head.bias                    a plain head (A x 32, A)
@@ -18,7 +24,8 @@
 //   head.advantage.weight, head.advantage.bias     ... and the advantages (A x 32, A)
 //
 // `meta.json` holds a JSON object as uint8 bytes: the shape signature, algo, architecture,
-// N, F, A, and per layer its name, kind, widths, bias, activation and (graph conv) aggregation.
+// graph_layer, N, F, A, and per layer its name, kind, widths, bias, activation and (graph
+// layer) aggregation, with heads and combine (attention) or reduce, root, normalize (SAGE).
 // An example batch with grl's own Q values for it, to check a rebuilt network against:
 //
 //   example.features (B, N, F) float32, example.adjacency (B, N, N) uint8 (0/1, symmetric,

@@ -28,18 +28,34 @@ namespace grl::train {
 /// One layer with parameters, read from a GraphQNetwork shape signature.
 struct NetworkLayer {
   std::string name;         ///< array name prefix: "encoder.0", "graph_conv", "head"
-  std::string kind;         ///< "dense", "graph_conv" or "dueling_head"
+  std::string kind;         ///< "dense", "graph_conv", "graph_attention", "graph_sage" or "dueling_head"
   int in = 0;               ///< input width
   int out = 0;              ///< output width (dueling_head: A; its W has 1 + A columns)
   bool bias = true;
   std::string activation;   ///< "relu" or "identity"
-  std::string aggregation;  ///< graph_conv only: "dense", "csr" or "self_loops"
+  std::string aggregation;  ///< graph layers only: "dense", "csr" or (graph_conv) "self_loops"
+  int heads = 0;            ///< graph_attention only: attention heads
+  std::string combine;      ///< graph_attention only: "concat" or "mean" of the heads
+  std::string reduce;       ///< graph_sage only: "mean" or "sum" over the neighbours
+  bool root = false;        ///< graph_sage only: a root weight for the node itself
+  bool normalize = false;   ///< graph_sage only: L2-normalised output
   std::size_t offset = 0;   ///< its first parameter in the flat vector
 
-  /// Columns of W in grl's layout (In x columns, row-major), also the length of b.
-  int columns() const { return kind == "dueling_head" ? 1 + out : out; }
+  /// The graph block's layer: the one between the encoder and the graph FC.
+  bool graph() const { return kind == "graph_conv" || kind == "graph_attention" || kind == "graph_sage"; }
+  /// Columns of W in grl's layout (In x columns, row-major): Out, 1 + A for the dueling head,
+  /// Heads * C for attention (C = Out / Heads under concat, Out under mean).
+  int columns() const {
+    if (kind == "dueling_head") return 1 + out;
+    if (kind == "graph_attention") return combine == "concat" ? out : heads * out;
+    return out;
+  }
   std::size_t parameter_count() const {
-    return static_cast<std::size_t>(in) * columns() + (bias ? static_cast<std::size_t>(columns()) : 0);
+    const std::size_t w = static_cast<std::size_t>(in) * columns();
+    const std::size_t b = bias ? static_cast<std::size_t>(kind == "dueling_head" ? columns() : out) : 0;
+    if (kind == "graph_attention") return w + 2 * static_cast<std::size_t>(columns()) + b;  // + a_src, a_dst
+    if (kind == "graph_sage") return (root ? 2 : 1) * w + b;                               // + W_root
+    return w + b;
   }
 };
 
@@ -84,10 +100,11 @@ inline std::pair<int, int> parse_widths(std::string_view text, std::string_view 
 
 /// The layers of a GraphQNetwork shape signature ("GraphQNetwork<N=40,F=8,A=3>[Dense 8x32
 /// bias relu|...|GraphConv 32x32 nobias relu dense|...|Concat 64|...|DuelingHead 32x(1+3)]")
-/// in parameter order, named by block: the layers before the GraphConv are the encoder,
-/// those between it and the Concat the graph FC, those after it the policy, the last one the
-/// head. Throws std::invalid_argument for a layer PyTorch's side has no counterpart for
-/// (anything but Dense, GraphConv and DuelingHead) or widths that do not chain.
+/// in parameter order, named by block: the layers before the graph layer (GraphConv,
+/// GraphAttention or GraphSage) are the encoder, those between it and the Concat the graph
+/// FC, those after it the policy, the last one the head. Throws std::invalid_argument for a
+/// layer PyTorch's side has no counterpart for (anything but Dense, the three graph layers and
+/// DuelingHead) or widths that do not chain.
 inline std::vector<NetworkLayer> network_layers(std::string_view signature) {
   const auto open = signature.find('[');
   const auto close = signature.rfind(']');
@@ -105,6 +122,21 @@ inline std::vector<NetworkLayer> network_layers(std::string_view signature) {
   auto fail = [&](const std::string& element, const std::string& why) {
     return std::invalid_argument("shape signature element '" + element + "' of '" + std::string(signature) +
                                  "': " + why);
+  };
+  // "bias|nobias ACTIVATION [AGGREGATION]" from tokens[at] on: the tail the layer kinds share.
+  auto read_tail = [&](NetworkLayer& l, const std::vector<std::string>& tokens, std::size_t at,
+                       const std::string& element) {
+    if (tokens[at] != "bias" && tokens[at] != "nobias") throw fail(element, "expected bias or nobias");
+    l.bias = tokens[at] == "bias";
+    l.activation = tokens[at + 1];
+    if (l.activation != "relu" && l.activation != "identity")
+      throw fail(element, "activation '" + l.activation + "': expected relu or identity");
+    if (!l.graph()) return;
+    l.aggregation = tokens[at + 2];
+    const bool self_loops = l.kind == "graph_conv";  // the GCN's ablation only
+    if (l.aggregation != "dense" && l.aggregation != "csr" && (!self_loops || l.aggregation != "self_loops"))
+      throw fail(element, "aggregation '" + l.aggregation + "': expected dense, csr" +
+                              (self_loops ? " or self_loops" : " (self_loops is GraphConv's only)"));
   };
   for (std::size_t i = 0; i < elements.size(); ++i) {
     const std::string& element = elements[i];
@@ -129,29 +161,44 @@ inline std::vector<NetworkLayer> network_layers(std::string_view signature) {
       std::tie(l.in, l.out) = detail::parse_widths(tokens[1], element, true);
       l.kind = "dueling_head";
       l.activation = "identity";
+    } else if (kind == "GraphAttention") {  // GraphAttention InxOut heads H concat|mean BIAS ACT AGG
+      if (tokens.size() != 8 || tokens[2] != "heads")
+        throw fail(element, "expected 'GraphAttention InxOut heads H concat|mean bias|nobias ACTIVATION AGGREGATION'");
+      std::tie(l.in, l.out) = detail::parse_widths(tokens[1], element, false);
+      l.kind = "graph_attention";
+      l.heads = detail::parse_width(tokens[3], element);
+      l.combine = tokens[4];
+      if (l.combine != "concat" && l.combine != "mean") throw fail(element, "expected concat or mean heads");
+      if (l.combine == "concat" && l.out % l.heads != 0)
+        throw fail(element, "under concat the output width must be a multiple of the heads");
+      read_tail(l, tokens, 5, element);
+    } else if (kind == "GraphSage") {  // GraphSage InxOut mean|sum root|noroot l2norm|nonorm BIAS ACT AGG
+      if (tokens.size() != 8)
+        throw fail(element, "expected 'GraphSage InxOut mean|sum root|noroot l2norm|nonorm bias|nobias "
+                            "ACTIVATION AGGREGATION'");
+      std::tie(l.in, l.out) = detail::parse_widths(tokens[1], element, false);
+      l.kind = "graph_sage";
+      l.reduce = tokens[2];
+      if (l.reduce != "mean" && l.reduce != "sum") throw fail(element, "expected mean or sum");
+      if (tokens[3] != "root" && tokens[3] != "noroot") throw fail(element, "expected root or noroot");
+      if (tokens[4] != "l2norm" && tokens[4] != "nonorm") throw fail(element, "expected l2norm or nonorm");
+      l.root = tokens[3] == "root";
+      l.normalize = tokens[4] == "l2norm";
+      read_tail(l, tokens, 5, element);
     } else if (kind == "Dense" || kind == "GraphConv") {
       const bool conv = kind == "GraphConv";
       if (tokens.size() != (conv ? 5u : 4u))
         throw fail(element, conv ? "expected 'GraphConv InxOut bias|nobias ACTIVATION AGGREGATION'"
                                  : "expected 'Dense InxOut bias|nobias ACTIVATION'");
       std::tie(l.in, l.out) = detail::parse_widths(tokens[1], element, false);
-      if (tokens[2] != "bias" && tokens[2] != "nobias") throw fail(element, "expected bias or nobias");
-      l.bias = tokens[2] == "bias";
-      l.activation = tokens[3];
-      if (l.activation != "relu" && l.activation != "identity")
-        throw fail(element, "activation '" + l.activation + "': expected relu or identity");
       l.kind = conv ? "graph_conv" : "dense";
-      if (conv) {
-        l.aggregation = tokens[4];
-        if (l.aggregation != "dense" && l.aggregation != "csr" && l.aggregation != "self_loops")
-          throw fail(element, "aggregation '" + l.aggregation + "': expected dense, csr or self_loops");
-      }
+      read_tail(l, tokens, 2, element);
     } else {
-      throw fail(element, "only Dense, GraphConv and DuelingHead layers can be exported");
+      throw fail(element, "only Dense, GraphConv, GraphAttention, GraphSage and DuelingHead layers can be exported");
     }
     if (next_in != -1 && l.in != next_in)
       throw fail(element, "input width " + std::to_string(l.in) + ", expected " + std::to_string(next_in));
-    if (l.kind == "graph_conv") {
+    if (l.graph()) {
       if (seen_graph_conv || block != encoder || layers.empty())
         throw fail(element, "expected exactly one graph conv, after the encoder");
       seen_graph_conv = true;
@@ -223,22 +270,39 @@ void add_network_arrays(io::NpzWriter& w, const Net& net, nlohmann::ordered_json
   meta["layers"] = nlohmann::ordered_json::array();
   for (const auto& l : layers) {
     const int cols = l.columns();
+    const std::size_t w_count = static_cast<std::size_t>(l.in) * cols;
     const float* W = p.data() + l.offset;  // In x cols, row-major
-    const float* b = l.bias ? W + static_cast<std::size_t>(l.in) * cols : nullptr;
-    // Columns [c0, c1) of W as a (c1 - c0) x In matrix: PyTorch's orientation.
-    auto add_linear = [&](const std::string& name, int c0, int c1) {
+    // Columns [c0, c1) of the In x cols matrix at `m` as a (c1 - c0) x In array: PyTorch's orientation.
+    auto add_weight = [&](const std::string& name, const float* m, int c0, int c1) {
       std::vector<float> wt;
       wt.reserve(static_cast<std::size_t>(c1 - c0) * l.in);
       for (int c = c0; c < c1; ++c)
-        for (int i = 0; i < l.in; ++i) wt.push_back(W[static_cast<std::size_t>(i) * cols + c]);
+        for (int i = 0; i < l.in; ++i) wt.push_back(m[static_cast<std::size_t>(i) * cols + c]);
       w.add(name + ".weight", wt, {static_cast<std::size_t>(c1 - c0), static_cast<std::size_t>(l.in)});
-      if (b) w.add(name + ".bias", std::span<const float>(b + c0, static_cast<std::size_t>(c1 - c0)));
+    };
+    auto add_bias = [&](const std::string& name, const float* b, int c0, int c1) {
+      if (l.bias) w.add(name + ".bias", std::span<const float>(b + c0, static_cast<std::size_t>(c1 - c0)));
     };
     if (l.kind == "dueling_head") {
-      add_linear(l.name + ".value", 0, 1);
-      add_linear(l.name + ".advantage", 1, cols);
+      add_weight(l.name + ".value", W, 0, 1);
+      add_bias(l.name + ".value", W + w_count, 0, 1);
+      add_weight(l.name + ".advantage", W, 1, cols);
+      add_bias(l.name + ".advantage", W + w_count, 1, cols);
+    } else if (l.kind == "graph_attention") {
+      // PyG GATConv's state_dict: lin.weight (H*C x In), att_src and att_dst (1, H, C), bias.
+      const std::size_t heads = static_cast<std::size_t>(l.heads), c = static_cast<std::size_t>(cols) / heads;
+      add_weight(l.name + ".lin", W, 0, cols);
+      w.add(l.name + ".att_src", std::span<const float>(W + w_count, heads * c), {1, heads, c});
+      w.add(l.name + ".att_dst", std::span<const float>(W + w_count + heads * c, heads * c), {1, heads, c});
+      add_bias(l.name, W + w_count + 2 * heads * c, 0, l.out);
+    } else if (l.kind == "graph_sage") {
+      // PyG SAGEConv's state_dict: lin_l (the neighbours, with the bias), lin_r (the root, none).
+      add_weight(l.name + ".lin_l", W, 0, cols);
+      if (l.root) add_weight(l.name + ".lin_r", W + w_count, 0, cols);
+      add_bias(l.name + ".lin_l", W + (l.root ? 2 : 1) * w_count, 0, l.out);
     } else {
-      add_linear(l.name, 0, cols);
+      add_weight(l.name, W, 0, cols);
+      add_bias(l.name, W + w_count, 0, cols);
     }
     nlohmann::ordered_json j;
     j["name"] = l.name;
@@ -248,6 +312,15 @@ void add_network_arrays(io::NpzWriter& w, const Net& net, nlohmann::ordered_json
     j["bias"] = l.bias;
     j["activation"] = l.activation;
     if (!l.aggregation.empty()) j["aggregation"] = l.aggregation;
+    if (l.kind == "graph_attention") {
+      j["heads"] = l.heads;
+      j["combine"] = l.combine;
+    }
+    if (l.kind == "graph_sage") {
+      j["reduce"] = l.reduce;
+      j["root"] = l.root;
+      j["normalize"] = l.normalize;
+    }
     meta["layers"].push_back(j);
   }
 

@@ -6,6 +6,7 @@
 #include <doctest/doctest.h>
 
 #include <string>
+#include <utility>
 
 using namespace grl::train;
 
@@ -141,6 +142,35 @@ TEST_CASE("defaults: train without, test with the safety filter; team reward; th
   check_rejected(R"({"reward_assignment": "shared"})", "reward_assignment", "expected one of team, per_agent");
   check_rejected(R"({"architecture": "gat"})", "architecture", "expected one of reference, self_loops");
   check_rejected(R"({"scenario": {"agent_exit_bonus": -1}})", "scenario.agent_exit_bonus", "expected a number >= 0");
+}
+
+TEST_CASE("graph_layer: the paper's GCN by default, gat and sage read back, self_loops only with gcn") {
+  CHECK(make_config(nullptr, {}, "w", limits).graph_layer == GraphLayer::gcn);
+  CHECK(to_json(make_config(nullptr, {}, "w", limits))["graph_layer"] == "gcn");
+  for (const auto& [name, layer] : {std::pair{"gcn", GraphLayer::gcn}, std::pair{"gat", GraphLayer::gat},
+                                    std::pair{"sage", GraphLayer::sage}}) {
+    CAPTURE(name);
+    const TrainConfig c = from_text(std::string(R"({"graph_layer": ")") + name + "\"}");
+    CHECK(c.graph_layer == layer);
+    CHECK(c.architecture == NetworkArchitecture::reference);
+    CHECK(to_json(c)["graph_layer"] == name);
+    CHECK(from_text(to_json(c).dump()).graph_layer == layer);
+  }
+  check_rejected(R"({"graph_layer": "gin"})", "graph_layer", "expected one of gcn, gat, sage");
+  check_rejected(R"({"graph_layer": 1})", "graph_layer", "expected one of gcn, gat, sage");
+  CHECK(from_text(R"({"graph_layer": "gcn", "architecture": "self_loops"})").architecture ==
+        NetworkArchitecture::self_loops);
+  for (const char* layer : {"gat", "sage"}) {
+    CAPTURE(layer);
+    const ConfigError e =
+        error_of(std::string(R"({"architecture": "self_loops", "graph_layer": ")") + layer + "\"}");
+    const std::string msg = e.what();
+    CAPTURE(msg);
+    CHECK(e.key() == "architecture");
+    CHECK(msg.find("'architecture' = \"self_loops\"") != std::string::npos);
+    CHECK(msg.find(std::string("'graph_layer' = \"") + layer + "\"") != std::string::npos);
+    CHECK(msg.find("graph-blind ablation") != std::string::npos);
+  }
 }
 
 TEST_CASE("replay and n-step keys: uniform one-step by default, read back exactly, ranges named") {

@@ -1,7 +1,7 @@
 // The arrays of grl-train --export (examples/grl-train/network_arrays.hpp) without SUMO: the
 // layers read from shape signatures of the reference network and of other compositions (a
 // biased graph conv, several graph FC and policy layers, identity activations, the CSR and
-// self-loop aggregations), signatures refused with the element named, the example batch in
+// self-loop aggregations, graph attention and GraphSAGE), signatures refused with the element named, the example batch in
 // grl's graph convention, and the weights in PyTorch's orientation. The round trip through
 // NumPy and PyTorch is tests/train/test_npz_export.py.
 
@@ -13,6 +13,7 @@
 #include <doctest/doctest.h>
 
 #include <cstring>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,10 @@ std::vector<float> array_values(const std::vector<std::byte>& zip, const std::st
   std::vector<float> v(count);
   std::memcpy(v.data(), all.data() + header + 10 + hlen, count * sizeof(float));
   return v;
+}
+
+void check_has(const io::NpzWriter& w, std::initializer_list<const char*> names) {
+  for (const char* name : names) CHECK_MESSAGE(w.has(name), name);
 }
 
 }  // namespace
@@ -91,13 +96,101 @@ TEST_CASE("another composition: biased CSR graph conv, two graph FC layers, thre
   CHECK(network_layers(blind.shape_signature())[2].aggregation == "self_loops");
 }
 
+TEST_CASE("graph attention and GraphSAGE in the graph layer's slot: their options and parameter counts") {
+  const GraphQNetwork<40, 8, 3, float, DuelingHead<3>, GatArchitecture> gat(1, 5);
+  const auto g = network_layers(gat.shape_signature());
+  REQUIRE(g.size() == 7);
+  CHECK(g[2].name == "graph_conv");
+  CHECK(g[2].kind == "graph_attention");
+  CHECK(g[2].heads == 4);
+  CHECK(g[2].combine == "mean");
+  CHECK(g[2].columns() == 4 * 32);  // four full-width heads, averaged
+  CHECK(g[2].bias);
+  CHECK(g[2].aggregation == "dense");
+  CHECK(g[2].parameter_count() == 32 * 128 + 2 * 128 + 32);
+  CHECK(g.back().offset + g.back().parameter_count() == gat.parameter_count);
+
+  const GraphQNetwork<40, 8, 3, float, PlainHead<3>, SageArchitecture> sage(1, 5);
+  const auto s = network_layers(sage.shape_signature());
+  REQUIRE(s.size() == 7);
+  CHECK(s[2].kind == "graph_sage");
+  CHECK(s[2].reduce == "mean");
+  CHECK(s[2].root);
+  CHECK_FALSE(s[2].normalize);
+  CHECK(s[2].parameter_count() == 2 * 32 * 32 + 32);
+  CHECK(s.back().offset + s.back().parameter_count() == sage.parameter_count);
+
+  struct Concat4 : ReferenceArchitecture {
+    using graph_conv = GraphAttention<8, 4, Identity, Concat, NoBias, SparseAggregation>;
+  };
+  const GraphQNetwork<6, 4, 2, float, PlainHead<2>, Concat4> concat(1, 3);
+  const auto c = network_layers(concat.shape_signature());
+  CHECK(c[2].combine == "concat");
+  CHECK(c[2].columns() == 8);
+  CHECK(c[2].aggregation == "csr");
+  CHECK(c.back().offset + c.back().parameter_count() == concat.parameter_count);
+  struct SumNoRoot : ReferenceArchitecture {
+    using graph_conv = GraphSage<16, Sum, ReLU, NoBias, DenseAggregation, NoRootWeight, L2Normalize>;
+  };
+  const GraphQNetwork<6, 4, 2, float, PlainHead<2>, SumNoRoot> sum(1, 3);
+  const auto n = network_layers(sum.shape_signature());
+  CHECK(n[2].reduce == "sum");
+  CHECK_FALSE(n[2].root);
+  CHECK(n[2].normalize);
+  CHECK(n.back().offset + n.back().parameter_count() == sum.parameter_count);
+}
+
+TEST_CASE("the attention and SAGE arrays under PyG's names, in PyTorch's orientation") {
+  const GraphQNetwork<6, 4, 3, float, PlainHead<3>, GatArchitecture> gat(1, 9);
+  io::NpzWriter w;
+  nlohmann::ordered_json meta;
+  train::add_network_arrays(w, gat, meta);
+  check_has(w, {"graph_conv.lin.weight", "graph_conv.att_src", "graph_conv.att_dst", "graph_conv.bias"});
+  CHECK_FALSE(w.has("graph_conv.weight"));
+  CHECK(meta["layers"][2]["heads"] == 4);
+  CHECK(meta["layers"][2]["combine"] == "mean");
+  const auto zip = w.serialise();
+  const auto p = gat.parameters();
+  const std::size_t o = network_layers(gat.shape_signature())[2].offset;
+  const auto lin = array_values(zip, "graph_conv.lin.weight", 128 * 32);  // W is 32 x 128 in grl
+  for (int c = 0; c < 128; c += 17)
+    for (int i = 0; i < 32; ++i) CHECK(lin[c * 32 + i] == p[o + i * 128 + c]);
+  const auto src = array_values(zip, "graph_conv.att_src", 128);
+  const auto dst = array_values(zip, "graph_conv.att_dst", 128);
+  CHECK(src[0] == p[o + 32 * 128]);
+  CHECK(dst[127] == p[o + 32 * 128 + 2 * 128 - 1]);
+
+  const GraphQNetwork<6, 4, 3, float, PlainHead<3>, SageArchitecture> sage(1, 9);
+  io::NpzWriter ws;
+  nlohmann::ordered_json ms;
+  train::add_network_arrays(ws, sage, ms);
+  check_has(ws, {"graph_conv.lin_l.weight", "graph_conv.lin_l.bias", "graph_conv.lin_r.weight"});
+  CHECK_FALSE(ws.has("graph_conv.lin_r.bias"));
+  const auto zs = ws.serialise();
+  const auto q = sage.parameters();
+  const std::size_t so = network_layers(sage.shape_signature())[2].offset;
+  const auto root = array_values(zs, "graph_conv.lin_r.weight", 32 * 32);
+  for (int c = 0; c < 32; c += 5)
+    for (int i = 0; i < 32; ++i) CHECK(root[c * 32 + i] == q[so + 32 * 32 + i * 32 + c]);
+  CHECK(array_values(zs, "graph_conv.lin_l.bias", 1)[0] == q[so + 2 * 32 * 32]);
+}
+
 TEST_CASE("signatures without a PyTorch counterpart or out of order are refused, naming the element") {
   const std::string ok = "GraphQNetwork<N=4,F=2,A=3>[Dense 2x4 bias relu|GraphConv 4x4 nobias relu dense|"
                          "Dense 4x4 bias relu|Concat 8|Dense 8x4 bias relu|Dense 4x3 bias identity]";
   CHECK(network_layers(ok).size() == 5);
-  CHECK(refusal("GraphQNetwork<N=4,F=2,A=3>[Dense 2x4 bias relu|GraphAttention 4x4 heads=2|Dense 4x4 bias relu|"
-                "Concat 8|Dense 8x4 bias relu|Dense 4x3 bias identity]")
-            .find("element 'GraphAttention 4x4 heads=2'") != std::string::npos);
+  // The network of `ok` with `element` as its graph layer.
+  auto graph_refusal = [](const std::string& element) {
+    return refusal("GraphQNetwork<N=4,F=2,A=3>[Dense 2x4 bias relu|" + element +
+                   "|Dense 4x4 bias relu|Concat 8|Dense 8x4 bias relu|Dense 4x3 bias identity]");
+  };
+  CHECK(graph_refusal("GraphAttention 4x4 heads=2").find("element 'GraphAttention 4x4 heads=2'") != std::string::npos);
+  CHECK(graph_refusal("GraphGin 4x4 bias relu dense").find("only Dense, GraphConv, GraphAttention, GraphSage") !=
+        std::string::npos);
+  CHECK(graph_refusal("GraphSage 4x4 mean root nonorm bias relu self_loops").find("aggregation 'self_loops'") !=
+        std::string::npos);
+  CHECK(graph_refusal("GraphAttention 4x6 heads 4 concat bias relu dense").find("multiple of the heads") !=
+        std::string::npos);
   CHECK(refusal("GraphQNetwork<N=4,F=2,A=3>[Dense 2x4 bias tanh|GraphConv 4x4 nobias relu dense|Dense 4x4 bias "
                 "relu|Concat 8|Dense 8x4 bias relu|Dense 4x3 bias identity]")
             .find("activation 'tanh'") != std::string::npos);
@@ -142,11 +235,9 @@ TEST_CASE("weights in PyTorch's orientation, the dueling head split into its two
   train::add_network_arrays(w, net, meta);
   CHECK(meta["layers"].size() == 8);
   CHECK(meta["example_graphs"] == 4);
-  for (const char* name : {"encoder.0.weight", "encoder.0.bias", "graph_conv.weight", "graph_conv.bias",
-                           "graph_fc.1.weight", "policy.2.bias", "head.value.weight", "head.value.bias",
-                           "head.advantage.weight", "head.advantage.bias", "example.features",
-                           "example.adjacency", "example.mask", "example.q"})
-    CHECK_MESSAGE(w.has(name), name);
+  check_has(w, {"encoder.0.weight", "encoder.0.bias", "graph_conv.weight", "graph_conv.bias", "graph_fc.1.weight",
+               "policy.2.bias", "head.value.weight", "head.value.bias", "head.advantage.weight",
+               "head.advantage.bias", "example.features", "example.adjacency", "example.mask", "example.q"});
   CHECK_FALSE(w.has("head.weight"));
   const auto zip = w.serialise();
   const auto layers = network_layers(net.shape_signature());

@@ -3,8 +3,8 @@
 
     test_npz_export.py GRL_TRAIN SCRIPTS/load_npz_torch.py round_trip|bad_input [WORK_DIR]
 
-round_trip: one short training run each of dqn (plain head), d3qn (dueling head) and d3qn on
-the self-loops architecture; each checkpoint exported. The archive is checked without grl's
+round_trip: one short training run each of dqn (plain head), d3qn (dueling head), d3qn on
+the self-loops architecture and d3qn on graph attention and on GraphSAGE; each checkpoint exported. The archive is checked without grl's
 code: every entry stored uncompressed with a good CRC (zipfile), every .npy header version
 1.0 and 64-byte aligned, the array names and shapes the ones docs/architecture.md lists, every
 weight equal to its block of the checkpoint's "online" section (parsed here from the format in
@@ -14,8 +14,8 @@ scripts/load_npz_torch.py rebuilds each network and matches grl's Q on the examp
 fails (exit 1) on a file with one weight changed.
 
 bad_input: a missing checkpoint (exit 2, the file named, as --eval), a truncated one (3), a
-baseline run's checkpoint (2), a checkpoint of another shape or another agent than its
-config.json says (3), no config.json
+baseline run's checkpoint (2), a checkpoint of another shape (head or graph layer) or another
+agent than its config.json says (3), no config.json
 beside the checkpoint (2), an --npz that cannot be written (1, the path named, nothing left
 behind), --export without --npz or with a training option (2); load_npz_torch.py on a file
 that is not an export or does not exist (2).
@@ -99,11 +99,28 @@ def checkpoint_sections(path):
     return signature, sections
 
 
+def attention_width(l):
+    """Columns per head of a graph_attention layer."""
+    return l["out"] // l["heads"] if l["combine"] == "concat" else l["out"]
+
+
 def expected_arrays(layers):
     """{name: shape} of the weights, derived from meta.json's layers as docs/architecture.md says."""
     out = {}
     for l in layers:
-        if l["kind"] == "dueling_head":
+        if l["kind"] == "graph_attention":
+            h, c = l["heads"], attention_width(l)
+            out.update({"graph_conv.lin.weight": (h * c, l["in"]), "graph_conv.att_src": (1, h, c),
+                        "graph_conv.att_dst": (1, h, c)})
+            if l["bias"]:
+                out["graph_conv.bias"] = (l["out"],)
+        elif l["kind"] == "graph_sage":
+            out["graph_conv.lin_l.weight"] = (l["out"], l["in"])
+            if l["root"]:
+                out["graph_conv.lin_r.weight"] = (l["out"], l["in"])
+            if l["bias"]:
+                out["graph_conv.lin_l.bias"] = (l["out"],)
+        elif l["kind"] == "dueling_head":
             out.update({"head.value.weight": (1, l["in"]), "head.value.bias": (1,),
                         "head.advantage.weight": (l["out"], l["in"]), "head.advantage.bias": (l["out"],)})
         else:
@@ -116,7 +133,28 @@ def expected_arrays(layers):
 def check_weights_match_checkpoint(arrays, layers, online):
     """Each layer's block of the flat online parameters is W (In x cols, row-major), then b."""
     offset = 0
+
+    def take(n):
+        nonlocal offset
+        offset += n
+        return online[offset - n:offset]
+
     for l in layers:
+        if l["kind"] == "graph_attention":  # W (In x H*C), a_src (H x C), a_dst (H x C), b
+            h, c = l["heads"], attention_width(l)
+            assert np.array_equal(arrays["graph_conv.lin.weight"], take(l["in"] * h * c).reshape(l["in"], h * c).T)
+            assert np.array_equal(arrays["graph_conv.att_src"], take(h * c).reshape(1, h, c))
+            assert np.array_equal(arrays["graph_conv.att_dst"], take(h * c).reshape(1, h, c))
+            if l["bias"]:
+                assert np.array_equal(arrays["graph_conv.bias"], take(l["out"]))
+            continue
+        if l["kind"] == "graph_sage":  # W_neigh, W_root (In x Out each), b
+            for name in ("lin_l", "lin_r") if l["root"] else ("lin_l",):
+                w = take(l["in"] * l["out"]).reshape(l["in"], l["out"])
+                assert np.array_equal(arrays[f"graph_conv.{name}.weight"], w.T), name
+            if l["bias"]:
+                assert np.array_equal(arrays["graph_conv.lin_l.bias"], take(l["out"]))
+            continue
         cols = 1 + l["out"] if l["kind"] == "dueling_head" else l["out"]
         w = online[offset:offset + l["in"] * cols].reshape(l["in"], cols)
         offset += l["in"] * cols
@@ -156,7 +194,7 @@ def check_archive(npz):
             assert len(raw) - f.tell() == dtype.itemsize * int(np.prod(shape)), info.filename
 
 
-def check_export(run_dir, algo, architecture, head, tmp):
+def check_export(run_dir, algo, architecture, head, tmp, graph_layer="gcn"):
     name = os.path.basename(run_dir)
     checkpoint = os.path.join(run_dir, "checkpoint.grl")
     npz = os.path.join(tmp, name + ".npz")
@@ -169,10 +207,13 @@ def check_export(run_dir, algo, architecture, head, tmp):
     meta = json.loads(arrays.pop("meta.json").tobytes().decode())
     signature, sections = checkpoint_sections(checkpoint)
     assert meta["algo"] == algo and meta["architecture"] == architecture and meta["head"] == head, meta
+    assert meta["graph_layer"] == graph_layer, meta
     assert (meta["num_nodes"], meta["num_features"], meta["num_actions"]) == (N, F, A), meta
     assert meta["shape_signature"] == signature, (meta["shape_signature"], signature)
     aggregation = "self_loops" if architecture == "self_loops" else "dense"
-    assert [l["aggregation"] for l in meta["layers"] if l["kind"] == "graph_conv"] == [aggregation], meta
+    kind = {"gcn": "graph_conv", "gat": "graph_attention", "sage": "graph_sage"}[graph_layer]
+    assert [(l["kind"], l["aggregation"]) for l in meta["layers"] if l["name"] == "graph_conv"] == \
+        [(kind, aggregation)], meta
     names = [l["name"] for l in meta["layers"]]
     assert names == ["encoder.0", "encoder.1", "graph_conv", "graph_fc.0", "policy.0", "policy.1", "head"], names
 
@@ -180,7 +221,8 @@ def check_export(run_dir, algo, architecture, head, tmp):
     expected = expected_arrays(meta["layers"])
     assert {k: v.shape for k, v in weights.items()} == expected, (sorted(weights), sorted(expected))
     assert all(v.dtype == np.dtype("<f4") for v in weights.values())
-    assert "graph_conv.bias" not in weights  # the paper's GCN has none
+    if graph_layer == "gcn":
+        assert "graph_conv.bias" not in weights  # the paper's GCN has none
     assert weights["encoder.0.weight"].shape == (32, F) and weights["policy.0.weight"].shape == (32, 64)
     online = np.frombuffer(sections["online"], dtype="<f4")
     assert online.size == meta["parameter_count"]
@@ -211,8 +253,9 @@ def check_export(run_dir, algo, architecture, head, tmp):
 
     # One weight changed: the rebuilt network no longer gives grl's Q.
     arrays["meta.json"] = np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)
-    arrays["policy.1.weight"] = arrays["policy.1.weight"].copy()
-    arrays["policy.1.weight"][0, 0] += 0.5
+    # A head weight: the head is linear, so the change reaches Q whatever ReLU units are dead.
+    changed_weight = "head.value.weight" if "head.value.weight" in arrays else "head.weight"
+    arrays[changed_weight] = arrays[changed_weight] + np.float32(0.5)
     changed = os.path.join(tmp, name + "-changed.npz")
     np.savez(changed, **arrays)
     r = run([sys.executable, SCRIPT, changed])
@@ -223,9 +266,13 @@ def round_trip(tmp):
     dqn = train(tmp, "dqn", "--algo", "dqn")
     d3qn = train(tmp, "d3qn", "--algo", "d3qn")
     self_loops = train(tmp, "d3qn_self_loops", "--algo", "d3qn", "--set", "architecture=self_loops")
+    gat = train(tmp, "d3qn_gat", "--algo", "d3qn", "--set", "graph_layer=gat")
+    sage = train(tmp, "dqn_sage", "--algo", "dqn", "--set", "graph_layer=sage")
     check_export(dqn, "dqn", "reference", "plain", tmp)
     check_export(d3qn, "d3qn", "reference", "dueling", tmp)
     check_export(self_loops, "d3qn", "self_loops", "dueling", tmp)
+    check_export(gat, "d3qn", "reference", "dueling", tmp, "gat")
+    check_export(sage, "dqn", "reference", "plain", tmp, "sage")
 
 
 def refused(r, status, *words):
@@ -257,6 +304,13 @@ def bad_input(tmp):
     d3qn = train(tmp, "d3qn", "--algo", "d3qn")
     shutil.copy(os.path.join(d3qn, "checkpoint.grl"), os.path.join(foreign, "checkpoint.grl"))
     refused(export(os.path.join(foreign, "checkpoint.grl"), npz), 3, "another shape", "DuelingHead")
+
+    # A graph-attention network's checkpoint in a run whose config.json says gcn.
+    foreign_layer = os.path.join(tmp, "foreign_layer")
+    shutil.copytree(dqn, foreign_layer)
+    gat = train(tmp, "dqn_gat", "--algo", "dqn", "--set", "graph_layer=gat")
+    shutil.copy(os.path.join(gat, "checkpoint.grl"), os.path.join(foreign_layer, "checkpoint.grl"))
+    refused(export(os.path.join(foreign_layer, "checkpoint.grl"), npz), 3, "another shape", "GraphAttention")
 
     # The network of config.json's algo, but another agent: double_dqn's target rule.
     other_agent = os.path.join(tmp, "other_agent")

@@ -213,7 +213,9 @@ class Chain<In, Scalar, Cap, Layers<Specs...>> {
   template <std::size_t... I>
   std::string describe_each(std::index_sequence<I...>) const {
     std::string s;
-    ((s += (I == 0 ? "" : "|") + std::get<I>(layers_).describe()), ...);
+    // Two appends, not "|" + describe(): g++ 12 misreads that temporary as an overlapping
+    // copy (-Wrestrict, GCC bug 105329) where it inlines it.
+    ((s += (I == 0 ? "" : "|"), s += std::get<I>(layers_).describe()), ...);
     return s;
   }
 
