@@ -18,6 +18,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <type_traits>
 
 namespace {
@@ -63,13 +64,17 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return with_policy<Environment>(cfg.algo, cfg.architecture, cfg.replay, [&]<class Agent>(std::type_identity<Agent>) {
+    const auto probe = [&]<class Agent>(std::type_identity<Agent>) {
       if constexpr (requires { typename Agent::network_type; }) {
         Agent agent(cfg.agent);
         grl::load_checkpoint(agent, dir / checkpoint_name);
         const char* names[] = {"left", "straight", "right"};
+        // The network: the GCN's architecture (reference, self_loops), else the graph layer.
+        const std::string_view network = cfg.graph_layer == GraphLayer::gcn
+                                             ? architecture_names[static_cast<std::size_t>(cfg.architecture)]
+                                             : to_string(cfg.graph_layer);
         std::printf("%s (%s, %s): one AV, speed 0.8 v_max, no other vehicle\n", std::string(to_string(cfg.algo)).c_str(),
-                    cfg.preset.c_str(), std::string(architecture_names[static_cast<std::size_t>(cfg.architecture)]).c_str());
+                    cfg.preset.c_str(), std::string(network).c_str());
         std::printf("ramp  x (m)  lane  greedy     Q(left)  Q(straight)  Q(right)\n");
         for (int ramp = 0; ramp < 2; ++ramp)
           for (double x : {20.0, 100.0, 180.0, 220.0, 300.0, 380.0})
@@ -88,7 +93,9 @@ int main(int argc, char** argv) {
       } else {
         return 2;
       }
-    });
+    };
+    return with_agent_network(
+        cfg, [&](auto net) { return with_policy<Environment, decltype(net)::value>(cfg.algo, cfg.replay, probe); });
   } catch (const grl::io::CheckpointError& e) {
     std::cerr << "grl-probe: " << e.what() << "\n";
     return 3;

@@ -32,7 +32,7 @@ set_tests_properties(train:slurm_sweep_script PROPERTIES LABELS train)
 # The program itself (built only with SUMO, CLI11 and nlohmann-json; see examples/).
 grl_train_missing(_grl_train_missing)
 if(NOT _grl_train_missing)
-  foreach(_suite cli end_to_end eval)
+  foreach(_suite cli end_to_end eval graph_layer)
     grl_add_doctest(train_${_suite} SOURCES test_${_suite}.cpp
       LIBS nlohmann_json::nlohmann_json LABELS train)
     target_compile_definitions(train_${_suite} PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>"
