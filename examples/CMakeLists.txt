@@ -57,9 +57,10 @@ endforeach()
 grl_train_missing(_grl_train_missing)
 if(NOT _grl_train_missing)
   # One translation unit per network's agents (grl-train/network_runs.hpp): they compile in parallel.
+  # network_gui.cpp is the one unit on libtraci (--eval --gui), the others use libsumo.
   add_executable(grl-train grl-train/main.cpp grl-train/network_gcn.cpp grl-train/network_gcn_self_loops.cpp
-                           grl-train/network_gat.cpp grl-train/network_sage.cpp)
-  target_link_libraries(grl-train PRIVATE grl::grl grl::sumo CLI11::CLI11
+                           grl-train/network_gat.cpp grl-train/network_sage.cpp grl-train/network_gui.cpp)
+  target_link_libraries(grl-train PRIVATE grl::grl grl::sumo grl::sumo_traci CLI11::CLI11
                         nlohmann_json::nlohmann_json)
   grl_fast_target(grl-train)
   # Provenance for meta.json: the commit at configure time, when this is a git checkout.

@@ -8,6 +8,7 @@
 
 #include "config.hpp"
 #include "export_npz.hpp"
+#include "gui.hpp"
 #include "run.hpp"
 
 #include <grl/io/binary.hpp>
@@ -68,7 +69,7 @@ int main(int argc, char** argv) {
   std::string algo, preset, config_file, out_dir = "grl-train-out", resume;
   std::uint64_t seed = 0;
   std::int64_t episodes = 0, test_episodes = 0, checkpoint_every = 50, stop_after = 0;
-  bool print_config = false, quiet = false, force = false, trajectories = false;
+  bool print_config = false, quiet = false, force = false, trajectories = false, gui = false;
   std::string eval_checkpoint, eval_mode;
   std::vector<std::string> algos(algo_names.begin(), algo_names.end());
   std::vector<std::string> presets(preset_names.begin(), preset_names.end());
@@ -102,6 +103,9 @@ int main(int argc, char** argv) {
                      ->expected(0, 1);
   auto* o_mode = app.add_option("--mode", eval_mode, "With --eval: control of the AVs (default the run's test_mode)")
                      ->check(CLI::IsMember(std::vector<std::string>(control_mode_names.begin(), control_mode_names.end())));
+  app.add_flag("--gui", gui,
+               "With --eval: show the episodes in sumo-gui (through TraCI; needs an X display, e.g. xvfb-run). "
+               "sumo-gui options such as --delay or --gui-settings-file go in scenario.sumo_options");
   app.add_flag("--trajectories", trajectories,
                "Test/eval episodes also write <out>/episode-K/fcd.xml (SUMO's FCD output) and actions.csv");
   app.add_flag("--print-config", print_config, "Print the effective configuration as JSON and exit");
@@ -133,6 +137,7 @@ int main(int argc, char** argv) {
   opts.quiet = quiet;
   opts.force = force;
   opts.trajectories = trajectories;
+  opts.gui = gui;
   opts.argv.assign(argv, argv + argc);
   const bool eval = o_eval->count() > 0;
   TrainConfig cfg;
@@ -145,6 +150,10 @@ int main(int argc, char** argv) {
     if (*o_test) flags.test_episodes = test_episodes;
     std::optional<json> file;
     if (*o_mode && !eval) throw ConfigError("mode", "--mode goes with --eval; a training run sets --set test_mode=...");
+    if (gui && !eval) throw ConfigError("gui", "--gui goes with --eval: it shows a trained policy's greedy episodes");
+    if (gui) {
+      if (const std::string why = gui_unavailable_reason(); !why.empty()) throw ConfigError("gui", why);
+    }
     if (eval) {
       if (!resume.empty()) throw ConfigError("eval", "--eval and --resume do not go together");
       if (!app.get_option("--out")->count())

@@ -24,6 +24,7 @@
 #include <grl/io/checkpoint.hpp>
 #include <grl/io/metrics_log.hpp>
 #include <grl/rl/episode.hpp>
+#include <grl/sumo/backend.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -97,6 +98,8 @@ class TrainLoop {
   /// With trajectories, every test episode k also writes <out>/episode-k/fcd.xml (SUMO's
   /// FCD output) and actions.csv (trajectories.hpp).
   void record_trajectories(bool on) { trajectories_ = on; }
+  /// How the environments of the following phases run SUMO (e.g. sumo-gui for --eval --gui).
+  void use_simulator(const sumo::SimulatorOptions& simulator) { simulator_ = simulator; }
 
   /// Greedy episodes only (cfg.test_episodes of them, in cfg.test_mode, the test phase's
   /// seeds): writes test.csv/.jsonl and `done`; returns the exit status.
@@ -142,7 +145,7 @@ class TrainLoop {
                                   : io::MetricsLog(out_, "train", columns);
     state_.timing.io += seconds(t0, clock::now());
     std::optional<Env> env;
-    env.emplace(scenario(mode));
+    env.emplace(scenario(mode), simulator_);
     std::int64_t this_process = 0;
     const auto start = clock::now();
     while (state_.train_done < cfg_.episodes) {
@@ -168,7 +171,7 @@ class TrainLoop {
   int test(sumo::ControlMode mode) {
     io::MetricsLog log(out_, "test", episode_columns());  // the test phase always runs whole
     std::optional<Env> env;
-    env.emplace(scenario(mode));
+    env.emplace(scenario(mode), simulator_);
     const auto start = clock::now();
     for (std::int64_t e = 1; e <= cfg_.test_episodes; ++e) {
       const auto trajectory_dir = out_ / ("episode-" + std::to_string(e));
@@ -334,6 +337,7 @@ class TrainLoop {
   std::int64_t last_updates_ = 0;
   std::int64_t steps_this_phase_ = 0;
   bool trajectories_ = false;
+  sumo::SimulatorOptions simulator_{};
   ActionRecorder<Env> recorder_;
 };
 

@@ -32,13 +32,23 @@ set_tests_properties(train:slurm_sweep_script PROPERTIES LABELS train)
 # The program itself (built only with SUMO, CLI11 and nlohmann-json; see examples/).
 grl_train_missing(_grl_train_missing)
 if(NOT _grl_train_missing)
-  foreach(_suite cli end_to_end eval graph_layer)
+  find_program(GRL_XVFB_RUN xvfb-run)
+  set(_grl_train_suites cli end_to_end eval graph_layer)
+  if(GRL_XVFB_RUN)
+    list(APPEND _grl_train_suites gui)
+  else()
+    grl_missing("train_gui (grl-train --eval --gui in sumo-gui) is not built: it needs xvfb-run (Debian package xvfb)")
+  endif()
+  foreach(_suite ${_grl_train_suites})
     grl_add_doctest(train_${_suite} SOURCES test_${_suite}.cpp
       LIBS nlohmann_json::nlohmann_json LABELS train)
     target_compile_definitions(train_${_suite} PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>"
                                GRL_PROBE_EXE="$<TARGET_FILE:grl-probe>")
     add_dependencies(train_${_suite} grl-train grl-probe)
   endforeach()
+  if(GRL_XVFB_RUN)
+    target_compile_definitions(train_gui PRIVATE GRL_XVFB_RUN="${GRL_XVFB_RUN}")
+  endif()
   # What meta.json must record about this build (the compiler is the one building grl-train).
   target_compile_definitions(train_end_to_end PRIVATE
     GRL_TEST_COMPILER_ID="${CMAKE_CXX_COMPILER_ID}"

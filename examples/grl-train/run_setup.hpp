@@ -1,0 +1,87 @@
+#pragma once
+// What every grl-train run does around the loop, for any back end: the output directory of a
+// new or resumed run, and an evaluation's whole course. Free of SUMO's headers, so both the
+// libsumo units (run.hpp) and the TraCI one (network_gui.cpp) include it.
+
+#include "config.hpp"
+#include "progress.hpp"
+#include "run_files.hpp"
+#include "train_loop.hpp"
+
+#include <grl/sumo/backend.hpp>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace grl::train {
+
+/// A command line that contradicts the state of the output directory (exit status 2).
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct RunOptions {
+  std::filesystem::path out = "grl-train-out";
+  std::filesystem::path resume;  ///< empty: a new run
+  std::int64_t checkpoint_every = 50;
+  std::int64_t stop_after = 0;  ///< > 0: stop (with a checkpoint) after this many training episodes
+  bool quiet = false;
+  bool force = false;
+  bool trajectories = false;  ///< test/eval episodes also write fcd.xml and actions.csv
+  bool gui = false;           ///< --eval in sumo-gui (the TraCI back end)
+  std::vector<std::string> argv;
+};
+
+/// A new run: refuses to overwrite another run's results unless --force, then writes
+/// config.json and meta.json. Called only after the configuration was validated.
+inline void prepare_new_run(const TrainConfig& cfg, const RunOptions& opts, int num_av,
+                            const std::string& sumo_version) {
+  namespace fs = std::filesystem;
+  for (const char* log : {"train.csv", "test.csv"})
+    if (fs::exists(opts.out / log) && !opts.force)
+      throw UsageError("'" + opts.out.string() + "' already holds a run (" + log + "); use --resume " +
+                       (opts.out / checkpoint_name).string() + " to continue it, another --out, or --force to start afresh");
+  fs::create_directories(opts.out);
+  // A previous run's files must not outlive it: a checkpoint left here would be resumed
+  // (by scripts/sweep) against this run's logs.
+  for (const char* f : {done_marker, checkpoint_name, "train.csv", "train.jsonl", "test.csv", "test.jsonl"})
+    fs::remove(opts.out / f);
+  write_json_atomic(opts.out / "config.json", to_json(cfg));
+  write_json_atomic(opts.out / "meta.json", make_meta(cfg, opts.argv, sumo_version, num_av));
+}
+
+/// A resumed run: records the resume in meta.json; config.json gets the episode counts,
+/// which a resumed run may raise.
+inline void prepare_resumed_run(const TrainConfig& cfg, const RunOptions& opts) {
+  std::filesystem::remove(opts.out / done_marker);
+  write_json_atomic(opts.out / "config.json", to_json(cfg));
+  const auto meta_path = opts.out / "meta.json";
+  ordered_json meta = read_json_file(meta_path);
+  meta["resumed_at"].push_back(utc_now());
+  write_json_atomic(meta_path, meta);
+}
+
+/// The course of --eval for policy `Policy` on environment `Env`: the checkpoint is loaded
+/// (before anything is written), the new run's files prepared, the greedy episodes run.
+template <class Env, class Policy>
+int evaluate_policy(const TrainConfig& cfg, const RunOptions& opts, const std::filesystem::path& checkpoint,
+                    const std::string& sumo_version, const sumo::SimulatorOptions& simulator) {
+  Progress progress(Progress::detect(opts.quiet), cfg.test_episodes);
+  TrainLoop<Env, Policy> loop(cfg, opts.out, 0, 0, progress);
+  if (!checkpoint.empty()) loop.load_policy(checkpoint);
+  prepare_new_run(cfg, opts, Env::num_av, sumo_version);
+  const auto meta_path = opts.out / "meta.json";
+  ordered_json meta = read_json_file(meta_path);
+  meta["evaluates"] =
+      checkpoint.empty() ? ordered_json(nullptr) : ordered_json(std::filesystem::absolute(checkpoint).string());
+  if (simulator.gui) meta["simulator"] = "sumo-gui";
+  write_json_atomic(meta_path, meta);
+  loop.record_trajectories(opts.trajectories);
+  loop.use_simulator(simulator);
+  return loop.evaluate();
+}
+
+}  // namespace grl::train
