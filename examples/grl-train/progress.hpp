@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -29,7 +30,7 @@ class Progress {
                std::int64_t done_episodes, double reward, double epsilon, std::int64_t steps,
                double steps_per_second, double seconds, std::int64_t episodes_this_process) {
     if (style_ == Style::quiet) return;
-    const std::int64_t left = total_ - done_episodes;
+    const std::int64_t left = std::max<std::int64_t>(0, total_ - done_episodes);
     const double eta = episodes_this_process > 0 ? seconds / static_cast<double>(episodes_this_process) *
                                                        static_cast<double>(left)
                                                  : 0.0;

@@ -104,6 +104,7 @@ class TrainLoop {
   /// Greedy episodes only (cfg.test_episodes of them, in cfg.test_mode, the test phase's
   /// seeds): writes test.csv/.jsonl and `done`; returns the exit status.
   int evaluate() {
+    evaluating_ = true;  // the test phase is the whole run: its episodes count from 1
     detail::stop_signal = 0;
     std::signal(SIGINT, detail::on_stop_signal);
     std::signal(SIGTERM, detail::on_stop_signal);
@@ -185,7 +186,7 @@ class TrainLoop {
       const auto t_io = clock::now();
       log.write(row.values());
       state_.timing.io += seconds(t_io, clock::now());
-      report("test", row, cfg_.test_episodes, cfg_.episodes + e, start, e);
+      report("test", row, cfg_.test_episodes, (evaluating_ ? 0 : cfg_.episodes) + e, start, e);
       if (detail::stop_signal != 0 && e < cfg_.test_episodes) return stopped();
     }
     return -1;
@@ -337,6 +338,7 @@ class TrainLoop {
   std::int64_t last_updates_ = 0;
   std::int64_t steps_this_phase_ = 0;
   bool trajectories_ = false;
+  bool evaluating_ = false;
   sumo::SimulatorOptions simulator_{};
   ActionRecorder<Env> recorder_;
 };

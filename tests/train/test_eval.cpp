@@ -145,9 +145,12 @@ TEST_CASE("a baseline evaluates without a checkpoint, an agent needs one") {
   const fs::path dir = fresh_dir("eval_baseline");
   write_text(dir / "config.json", small_config(dir / "sumo"));
   const Outcome rule = run_grl_train({"--config", (dir / "config.json").string(), "--algo", "rule", "--eval",
-                                      "--out", (dir / "rule").string(), "--episodes", "1", "--quiet"});
+                                      "--out", (dir / "rule").string(), "--episodes", "1"});
   REQUIRE_MESSAGE(rule.status == 0, rule.output);
   CHECK(lines_of(slurp(dir / "rule" / "test.csv")).size() == 2);
+  // The progress counts the evaluation's own episodes (not after the configuration's training).
+  CHECK(rule.output.find("test episode 1/1") != std::string::npos);
+  CHECK(rule.output.find("eta 0:00:00") != std::string::npos);
   const Outcome agent = run_grl_train({"--config", (dir / "config.json").string(), "--algo", "dqn", "--eval",
                                        "--out", (dir / "dqn").string()});
   CHECK(agent.status == 2);
