@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <system_error>
 
 namespace grl::train {
 
@@ -19,7 +20,8 @@ inline std::filesystem::path find_on_path(std::string_view program) {
     const auto colon = rest.find(':');
     const std::string_view dir = rest.substr(0, colon);
     const auto candidate = std::filesystem::path(dir.empty() ? "." : std::string(dir)) / std::string(program);
-    if (::access(candidate.c_str(), X_OK) == 0 && std::filesystem::is_regular_file(candidate)) return candidate;
+    std::error_code ec;  // an unreadable PATH entry is skipped, not an error
+    if (::access(candidate.c_str(), X_OK) == 0 && std::filesystem::is_regular_file(candidate, ec)) return candidate;
     if (colon == std::string_view::npos) break;
     rest.remove_prefix(colon + 1);
   }

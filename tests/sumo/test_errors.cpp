@@ -93,6 +93,20 @@ TEST_CASE("bad configuration values are named with what was expected") {
   CHECK(!std::filesystem::exists(c.work_dir));
 }
 
+TEST_CASE("the libsumo back end refuses sumo-gui and names the back end that runs it") {
+  const std::string msg =
+      message_of([] { Env env(grl_test::sumo_config("errors_gui"), grl::sumo::SimulatorOptions{.gui = true}); });
+  CHECK(has(msg, "libsumo back end cannot run sumo-gui"));
+  CHECK(has(msg, "grl::sumo::Traci"));
+  CHECK_THROWS_AS(Env(grl_test::sumo_config("errors_gui"), grl::sumo::SimulatorOptions{.gui = true}),
+                  std::invalid_argument);
+  // The refusal claimed nothing: an environment without the GUI starts as usual.
+  Env env(grl_test::sumo_config("errors_gui"));
+  env.reset(1);
+  CHECK(env.simulation_time() == doctest::Approx(env.config().warmup_steps * env.config().step_length));
+  CHECK(env.simulator_binary() == "sumo");
+}
+
 TEST_CASE("protocol misuse and bad actions throw, libsumo failures carry context") {
   Env env(grl_test::sumo_config("errors_protocol"));
   CHECK(has(message_of([&] { env.step(Env::actions_type::Ones()); }), "before reset"));
