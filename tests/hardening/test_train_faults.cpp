@@ -77,12 +77,6 @@ void wait_for_rows(const fs::path& csv, std::size_t rows) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
 }
 
-std::vector<std::string> rows_without_wall(const fs::path& csv) {
-  std::vector<std::string> out;
-  for (const auto& l : lines_of(slurp(csv))) out.push_back(l.substr(0, l.rfind(',')));
-  return out;
-}
-
 /// Runs 8 episodes (a checkpoint after each), sends `sig` once two are logged, resumes, and
 /// checks the rows against an uninterrupted run. SIGINT/SIGTERM are handled (the episode
 /// ends, a final checkpoint, exit 128 + signal); SIGKILL is not: the last checkpoint is all.

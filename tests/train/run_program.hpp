@@ -89,6 +89,14 @@ inline std::vector<std::string> split(const std::string& line, char sep = ',') {
 /// An empty directory of this process's own (removed at exit; see scratch_dir.hpp).
 inline fs::path fresh_dir(const std::string& name) { return fresh_scratch_dir(name); }
 
+/// A CSV's lines without their last column, wall_seconds: the one column two runs of the
+/// same configuration may differ in.
+inline std::vector<std::string> rows_without_wall(const fs::path& csv) {
+  std::vector<std::string> out;
+  for (const auto& l : lines_of(slurp(csv))) out.push_back(l.substr(0, l.rfind(',')));
+  return out;
+}
+
 /// A configuration small enough for a test: 300-step episodes (truncated), a tiny random
 /// phase and replay, updates from the first episode on.
 inline std::string small_config(const fs::path& work_dir) {

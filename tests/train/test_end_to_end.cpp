@@ -142,13 +142,6 @@ void check_run(const std::string& algo) {
   CHECK(r.output.find("test episode 1/1") != std::string::npos);
 }
 
-/// The rows without wall_seconds (the only column that may differ between runs).
-std::vector<std::string> rows_without_wall(const fs::path& csv) {
-  std::vector<std::string> out;
-  for (const auto& l : lines_of(slurp(csv))) out.push_back(l.substr(0, l.rfind(',')));
-  return out;
-}
-
 void check_same_rows(const fs::path& a, const fs::path& b) {
   for (const char* stem : {"train.csv", "test.csv"}) {
     CAPTURE(stem);

@@ -17,13 +17,6 @@ using namespace grl_test;
 
 namespace {
 
-/// Rows without wall_seconds, the one column that may differ between two runs.
-std::vector<std::string> rows_without_wall(const fs::path& csv) {
-  std::vector<std::string> out;
-  for (const auto& l : lines_of(slurp(csv))) out.push_back(l.substr(0, l.rfind(',')));
-  return out;
-}
-
 /// Every file below dir with its contents, to prove a directory unchanged.
 std::map<std::string, std::string> snapshot(const fs::path& dir) {
   std::map<std::string, std::string> files;

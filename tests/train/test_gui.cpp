@@ -18,12 +18,6 @@ using namespace grl_test;
 
 namespace {
 
-std::vector<std::string> rows_without_wall(const fs::path& csv) {
-  std::vector<std::string> out;
-  for (const auto& l : lines_of(slurp(csv))) out.push_back(l.substr(0, l.rfind(',')));
-  return out;
-}
-
 /// A trained D3QN run (2 training episodes) whose checkpoint the tests evaluate.
 fs::path trained_run(const fs::path& dir) {
   write_text(dir / "config.json", small_config(dir / "sumo"));
