@@ -6,7 +6,8 @@ project(grl VERSION 0.1.0 LANGUAGES CXX
 # in a user's tree adds the targets and nothing else.
 set(GRL_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
 option(GRL_BUILD_TESTS "Build grl's tests" ${GRL_TOP_LEVEL})
-option(GRL_BUILD_EXAMPLES "Build grl's examples and grl-train" ${GRL_TOP_LEVEL})
+option(GRL_BUILD_EXAMPLES "Build grl's numbered examples" ${GRL_TOP_LEVEL})
+option(GRL_BUILD_APPS "Build grl's applications (grl-train, grl-probe, grl-filter-probe)" ${GRL_TOP_LEVEL})
 option(GRL_BUILD_BENCH "Build grl's Google Benchmark suites" ${GRL_TOP_LEVEL})
 option(GRL_INSTALL "Generate grl's install rules" ${GRL_TOP_LEVEL})
 set(GRL_WITH_SUMO AUTO CACHE STRING "Build the libsumo adapter grl::sumo (AUTO, ON, OFF)")
@@ -80,6 +81,9 @@ endif()
 # ---- our own targets: warnings, never on the exported ones --------------------------
 include(cmake/GrlTargetOptions.cmake)
 
+if(GRL_BUILD_APPS)
+  add_subdirectory(apps)  # before tests/, which run the applications
+endif()
 if(GRL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

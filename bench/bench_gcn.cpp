@@ -16,7 +16,7 @@
 #include <grl/nn/dense.hpp>
 #include <grl/nn/graph_conv.hpp>
 #include <grl/nn/kernels.hpp>
-#include <grl/nn/random.hpp>
+#include <grl/core/rng.hpp>
 
 #include <Eigen/Core>
 #include <benchmark/benchmark.h>

@@ -9,7 +9,7 @@
 #include <grl/graph/csr.hpp>
 #include <grl/graph/gcn_norm.hpp>
 #include <grl/graph/observation.hpp>
-#include <grl/nn/random.hpp>
+#include <grl/core/rng.hpp>
 #include <grl/rl/agents.hpp>
 
 #include <benchmark/benchmark.h>

@@ -25,26 +25,3 @@ function(grl_missing what)
   endif()
 endfunction()
 
-# grl_train_missing(<var>): sets <var> to what grl-train lacks, as a readable text, or to ""
-# when it can be built. Its dependencies besides SUMO are grl-train's own (CLI11 and
-# nlohmann-json), never the core headers'. tests/ is configured before examples/, so the
-# tests that run grl-train ask this function instead of looking for the target.
-function(grl_train_missing var)
-  find_package(CLI11 CONFIG QUIET)
-  find_package(nlohmann_json 3 CONFIG QUIET)
-  set(missing)
-  if(NOT GRL_HAVE_SUMO)
-    list(APPEND missing "SUMO (grl::sumo is not built, see GRL_WITH_SUMO)")
-  endif()
-  if(NOT TARGET CLI11::CLI11)
-    list(APPEND missing "CLI11 (CLI11Config.cmake, Debian package libcli11-dev)")
-  endif()
-  if(NOT TARGET nlohmann_json::nlohmann_json)
-    list(APPEND missing "nlohmann_json 3 (nlohmann_jsonConfig.cmake, Debian package nlohmann-json3-dev)")
-  endif()
-  if(NOT GRL_BUILD_EXAMPLES)
-    list(APPEND missing "GRL_BUILD_EXAMPLES=ON (grl-train is built with the examples)")
-  endif()
-  string(REPLACE ";" ", " missing "${missing}")
-  set(${var} "${missing}" PARENT_SCOPE)
-endfunction()

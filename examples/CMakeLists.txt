@@ -51,38 +51,3 @@ foreach(src IN LISTS _grl_examples)
     endif()
   endif()
 endforeach()
-
-# ---- grl-train, the main job ---------------------------------------------------------
-# Needs libsumo (grl::sumo), CLI11 and nlohmann-json (cmake/GrlSuite.cmake).
-grl_train_missing(_grl_train_missing)
-if(NOT _grl_train_missing)
-  # One translation unit per network's agents (grl-train/network_runs.hpp): they compile in parallel.
-  # network_gui.cpp is the one unit on libtraci (--eval --gui), the others use libsumo.
-  add_executable(grl-train grl-train/main.cpp grl-train/network_gcn.cpp grl-train/network_gcn_self_loops.cpp
-                           grl-train/network_gat.cpp grl-train/network_sage.cpp grl-train/network_gui.cpp)
-  target_link_libraries(grl-train PRIVATE grl::grl grl::sumo grl::sumo_traci CLI11::CLI11
-                        nlohmann_json::nlohmann_json)
-  grl_fast_target(grl-train)
-  # Provenance for meta.json: the commit at configure time, when this is a git checkout.
-  find_package(Git QUIET)
-  set(_grl_commit "")
-  if(GIT_FOUND)
-    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse HEAD
-      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE _grl_commit
-      OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  endif()
-  target_compile_definitions(grl-train PRIVATE GRL_GIT_COMMIT="${_grl_commit}")
-  # grl-probe: Q-values of a trained run on hand-built graphs (docs/experiments.md).
-  add_executable(grl-probe grl-train/probe.cpp)
-  target_link_libraries(grl-probe PRIVATE grl::grl grl::sumo CLI11::CLI11 nlohmann_json::nlohmann_json)
-  grl_fast_target(grl-probe)
-  # grl-filter-probe: how often SUMO flags a requested lane change as blocked (docs/experiments.md).
-  add_executable(grl-filter-probe grl-train/filter_probe.cpp)
-  target_link_libraries(grl-filter-probe PRIVATE grl::grl grl::sumo)
-  grl_fast_target(grl-filter-probe)
-  if(GRL_INSTALL)
-    install(TARGETS grl-train)
-  endif()
-else()
-  grl_missing("grl-train, the main job, is not built: it needs ${_grl_train_missing}")
-endif()

@@ -22,7 +22,7 @@
 #   EXTRA      more grl-train options, one string in shell syntax: quotes group words
 #              (split by Python's shlex, never evaluated)
 #   GRL_TRAIN  the grl-train executable; default grl-train on PATH, else
-#              build/default/examples/grl-train under the submit directory (scripts/sweep's
+#              build/default/apps/grl-train under the submit directory (scripts/sweep's
 #              order). A wrapper must `exec` grl-train, so that signals reach it.
 #   GRID       scripts/grid.py, default under $SLURM_SUBMIT_DIR (sbatch runs a copy of this
 #              script, so its own path does not lead back to the repository)
@@ -103,7 +103,7 @@ for tool in flock env; do command -v "$tool" >/dev/null || fail "$tool not found
 if [ -n "${GRL_TRAIN:-}" ]; then
   exe=$(command -v -- "$GRL_TRAIN") || fail "grl-train not found: GRL_TRAIN=$GRL_TRAIN is no executable"
 elif ! exe=$(command -v grl-train); then
-  exe=$submit/build/default/examples/grl-train
+  exe=$submit/build/default/apps/grl-train
   if [ ! -f "$exe" ] || [ ! -x "$exe" ]; then
     fail "grl-train not found on PATH nor as $exe; build it" \
       "(cmake --build --preset default --target grl-train) or set GRL_TRAIN"

@@ -3,6 +3,8 @@
 
 #include <grl/version.hpp>
 
+#include <grl/core/fields.hpp>
+#include <grl/core/rng.hpp>
 #include <grl/graph/observation.hpp>
 #include <grl/env/environment.hpp>
 #include <grl/io/metrics_log.hpp>

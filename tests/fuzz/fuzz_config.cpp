@@ -1,4 +1,4 @@
-// libFuzzer harness for grl-train's configuration parser (examples/grl-train/config.hpp,
+// libFuzzer harness for grl-train's configuration parser (apps/grl-train/config.hpp,
 // read only here): JSON text -> parse_config_text -> make_config, as `grl-train --config`.
 // Properties:
 //   - the only exception is grl::train::ConfigError (the one main() maps to exit status 2);

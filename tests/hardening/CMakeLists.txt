@@ -10,20 +10,18 @@ else()
   grl_missing("hardening_simulator is not built: it needs SUMO (grl::sumo, see GRL_WITH_SUMO)")
 endif()
 
-# The same condition as examples/ uses for grl-train (examples/ is added after tests/).
-grl_train_missing(_grl_train_missing)
-if(NOT _grl_train_missing)
+if(TARGET grl-train)
   grl_add_doctest(hardening_train SOURCES test_train_faults.cpp LABELS "hardening;sumo")
   # The program helpers of tests/train (run_grl_train, small_config, ...), read only.
   target_include_directories(hardening_train PRIVATE ${PROJECT_SOURCE_DIR}/tests/train)
   target_compile_definitions(hardening_train PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>")
   add_dependencies(hardening_train grl-train)
 
-  # The config fuzzer's findings in examples/grl-train/config.hpp (docs/reliability.md).
+  # The config fuzzer's findings in apps/grl-train/config.hpp (docs/reliability.md).
   grl_add_doctest(hardening_config_findings SOURCES test_config_findings.cpp LABELS hardening)
   target_include_directories(hardening_config_findings PRIVATE ${PROJECT_SOURCE_DIR}/tests/train)
   target_compile_definitions(hardening_config_findings PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>")
   add_dependencies(hardening_config_findings grl-train)
 else()
-  grl_missing("hardening_train and hardening_config_findings are not built: grl-train needs ${_grl_train_missing}")
+  grl_missing("hardening_train and hardening_config_findings are not built: grl-train is not built (GRL_BUILD_APPS, apps/)")
 endif()

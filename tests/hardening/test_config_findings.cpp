@@ -1,4 +1,4 @@
-// The config fuzzer's findings in examples/grl-train/config.hpp (docs/reliability.md), as
+// The config fuzzer's findings in apps/grl-train/config.hpp (docs/reliability.md), as
 // grl-train sees them: each must exit 2 with a message naming the problem, never crash.
 // The 2^63 case was undefined behaviour that only clang's UBSan reports (gcc's
 // -fsanitize=undefined leaves out float-cast-overflow): its reproducer is also in the fuzz

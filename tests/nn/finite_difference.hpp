@@ -2,7 +2,7 @@
 // Central finite differences for gradient tests (double precision). The loss is a fixed
 // random linear functional L = sum r_ij y_ij of the output, so dL/dy = r.
 
-#include <grl/nn/random.hpp>
+#include <grl/core/rng.hpp>
 
 #include <doctest/doctest.h>
 

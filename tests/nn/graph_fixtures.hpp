@@ -3,7 +3,7 @@
 // some empty slots (zero row, no edges, mask 0).
 
 #include <grl/graph/observation.hpp>
-#include <grl/nn/random.hpp>
+#include <grl/core/rng.hpp>
 
 namespace grl_test {
 

@@ -4,7 +4,7 @@
 #include "finite_difference.hpp"
 
 #include <grl/graph/adjacency.hpp>
-#include <grl/nn/random.hpp>
+#include <grl/core/rng.hpp>
 
 #include <span>
 #include <vector>

@@ -2,7 +2,7 @@
 
 #include <grl/nn/dense.hpp>
 #include <grl/nn/init.hpp>
-#include <grl/nn/random.hpp>
+#include <grl/core/rng.hpp>
 
 #include <doctest/doctest.h>
 

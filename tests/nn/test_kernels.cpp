@@ -4,7 +4,7 @@
 
 #include <grl/graph/csr.hpp>
 #include <grl/nn/kernels.hpp>
-#include <grl/nn/random.hpp>
+#include <grl/core/rng.hpp>
 
 #include <doctest/doctest.h>
 

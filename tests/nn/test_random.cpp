@@ -22,7 +22,7 @@
 //   seeded state of Rng(seed): four splitmix64 outputs from seed; uniform01: (x >> 11) / 2**53;
 //   below(n): (x * n) >> 64.
 
-#include <grl/nn/random.hpp>
+#include <grl/core/rng.hpp>
 
 #include <doctest/doctest.h>
 

@@ -1,7 +1,7 @@
 // The sum tree: prefix-sum search by hand, growth, a rebuilt tree, rejected input, and
 // sampling frequencies against the weights (χ², fixed seed).
 
-#include <grl/nn/random.hpp>
+#include <grl/core/rng.hpp>
 #include <grl/replay/sum_tree.hpp>
 
 #include "chi_squared.hpp"

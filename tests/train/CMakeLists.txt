@@ -3,17 +3,13 @@ find_package(nlohmann_json 3 CONFIG QUIET)
 
 grl_add_doctest(train_metrics_log SOURCES test_metrics_log.cpp LABELS train)
 
-if(TARGET nlohmann_json::nlohmann_json)
+if(TARGET grl_train_app)
   # The configuration is free of libsumo: tested even where grl-train is not built.
-  grl_add_doctest(train_config SOURCES test_config.cpp
-    LIBS nlohmann_json::nlohmann_json LABELS train)
-  target_include_directories(train_config PRIVATE ${PROJECT_SOURCE_DIR}/examples/grl-train)
+  grl_add_doctest(train_config SOURCES test_config.cpp LIBS grl_train_app LABELS train)
   # --export's arrays (network_arrays.hpp is free of libsumo, like the configuration).
-  grl_add_doctest(train_network_arrays SOURCES test_network_arrays.cpp
-    LIBS nlohmann_json::nlohmann_json LABELS train)
-  target_include_directories(train_network_arrays PRIVATE ${PROJECT_SOURCE_DIR}/examples/grl-train)
+  grl_add_doctest(train_network_arrays SOURCES test_network_arrays.cpp LIBS grl_train_app LABELS train)
 else()
-  grl_missing("train_config and train_network_arrays are not built: they need nlohmann_json 3 (nlohmann_jsonConfig.cmake, Debian package nlohmann-json3-dev)")
+  grl_missing("train_config and train_network_arrays are not built: they need the applications' headers (GRL_BUILD_APPS=ON) and nlohmann_json 3 (Debian package nlohmann-json3-dev)")
 endif()
 
 # scripts/sweep with a stand-in grl-train (the grid, skipping, resuming, failures).
@@ -29,9 +25,8 @@ add_test(NAME train:slurm_sweep_script
           ${PROJECT_SOURCE_DIR}/scripts/slurm-sweep.sh)
 set_tests_properties(train:slurm_sweep_script PROPERTIES LABELS train)
 
-# The program itself (built only with SUMO, CLI11 and nlohmann-json; see examples/).
-grl_train_missing(_grl_train_missing)
-if(NOT _grl_train_missing)
+# The program itself (built only with SUMO, CLI11 and nlohmann-json; see apps/).
+if(TARGET grl-train)
   find_program(GRL_XVFB_RUN xvfb-run)
   set(_grl_train_suites cli end_to_end eval graph_layer)
   if(GRL_XVFB_RUN)
@@ -70,5 +65,5 @@ if(NOT _grl_train_missing)
     grl_missing("train:npz_export_* are not registered: /usr/bin/python3 lacks numpy or torch (Debian packages python3-numpy, python3-torch)")
   endif()
 else()
-  grl_missing("train_cli and train_end_to_end are not built: grl-train needs ${_grl_train_missing}")
+  grl_missing("train_cli and train_end_to_end are not built: grl-train is not (GRL_BUILD_APPS, apps/)")
 endif()

@@ -1,4 +1,4 @@
-// The arrays of grl-train --export (examples/grl-train/network_arrays.hpp) without SUMO: the
+// The arrays of grl-train --export (apps/grl-train/network_arrays.hpp) without SUMO: the
 // layers read from shape signatures of the reference network and of other compositions (a
 // biased graph conv, several graph FC and policy layers, identity activations, the CSR and
 // self-loop aggregations, graph attention and GraphSAGE), signatures refused with the element named, the example batch in

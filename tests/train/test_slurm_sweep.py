@@ -168,7 +168,7 @@ def check_grl_train_lookup(task, tmp):
     elsewhere = os.path.join(tmp, "elsewhere")
     os.makedirs(elsewhere)
     missing = dict(GRL_TRAIN=None, PATH=path, SLURM_SUBMIT_DIR=elsewhere, GRID=grid_py)
-    for env, named in ((missing, os.path.join(elsewhere, "build/default/examples/grl-train")),
+    for env, named in ((missing, os.path.join(elsewhere, "build/default/apps/grl-train")),
                        (dict(missing, GRL_TRAIN=os.path.join(tmp, "nope")), "nope"),
                        (dict(GRL_TRAIN=os.path.join(task.repo, "README.md")), "README.md")):
         r = task.run(**env)
@@ -177,7 +177,7 @@ def check_grl_train_lookup(task, tmp):
         assert named in r.stderr and not r.stdout, (env, r)
         assert not os.path.exists(task.sweep), env
     # In the submit directory's build tree, and on PATH.
-    built = os.path.join(elsewhere, "build", "default", "examples", "grl-train")
+    built = os.path.join(elsewhere, "build", "default", "apps", "grl-train")
     os.makedirs(os.path.dirname(built))
     shutil.copy(task.fake, built)
     r = task.run(**missing, ALGOS="random")

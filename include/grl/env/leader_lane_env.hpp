@@ -20,7 +20,7 @@
 
 #include <grl/env/environment.hpp>
 #include <grl/graph/observation.hpp>
-#include <grl/nn/random.hpp>
+#include <grl/core/rng.hpp>
 
 #include <array>
 #include <cstdint>

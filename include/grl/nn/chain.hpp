@@ -5,7 +5,7 @@
 
 #include <grl/graph/adjacency.hpp>
 #include <grl/nn/concepts.hpp>
-#include <grl/nn/random.hpp>
+#include <grl/core/rng.hpp>
 
 #include <array>
 #include <cstddef>

@@ -3,7 +3,7 @@
 // [-1/sqrt(fan_in), 1/sqrt(fan_in)) (kaiming_uniform with a = sqrt(5) reduces to this bound).
 // Glorot (Xavier) uniform, which PyG's GATConv uses for its weights and attention vectors.
 
-#include <grl/nn/random.hpp>
+#include <grl/core/rng.hpp>
 
 #include <cmath>
 #include <cstddef>

@@ -11,7 +11,7 @@
 #include <grl/nn/graph_conv.hpp>
 #include <grl/nn/graph_sage.hpp>
 #include <grl/nn/parameter_store.hpp>
-#include <grl/nn/random.hpp>
+#include <grl/core/rng.hpp>
 
 #include <cstdint>
 #include <span>

@@ -12,7 +12,7 @@
 #include <grl/io/binary.hpp>
 #include <grl/replay/prioritized.hpp>
 #include <grl/replay/replay_buffer.hpp>
-#include <grl/util/fields.hpp>
+#include <grl/core/fields.hpp>
 
 #include <cmath>
 #include <cstdint>

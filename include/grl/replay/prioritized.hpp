@@ -14,10 +14,10 @@
 // are stratified: the total is cut into `batch` equal segments and one position is drawn in
 // each. Sampling and priority updates allocate nothing once the tree has grown to the ring.
 
-#include <grl/nn/random.hpp>
+#include <grl/core/rng.hpp>
 #include <grl/replay/replay_buffer.hpp>
 #include <grl/replay/sum_tree.hpp>
-#include <grl/util/fields.hpp>
+#include <grl/core/fields.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -13,7 +13,7 @@
 // (replay/n_step.hpp).
 
 #include <grl/graph/observation.hpp>
-#include <grl/nn/random.hpp>
+#include <grl/core/rng.hpp>
 #include <grl/replay/bit_packing.hpp>
 #include <grl/replay/n_step.hpp>
 #include <grl/replay/replay_sample.hpp>

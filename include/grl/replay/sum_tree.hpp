@@ -11,7 +11,7 @@
 // first set (nothing of the capacity up front, like the replay's chunks); once the highest
 // position has been set, set() never allocates again.
 
-#include <grl/util/fields.hpp>
+#include <grl/core/fields.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -21,7 +21,7 @@
 #include <grl/graph/observation.hpp>
 #include <grl/nn/optimizer.hpp>
 #include <grl/nn/parameters.hpp>
-#include <grl/nn/random.hpp>
+#include <grl/core/rng.hpp>
 #include <grl/replay/replay_buffer.hpp>
 #include <grl/rl/exploration.hpp>
 #include <grl/rl/parameters.hpp>

@@ -6,7 +6,7 @@
 
 #include <grl/graph/observation.hpp>
 #include <grl/rl/parameters.hpp>
-#include <grl/nn/random.hpp>
+#include <grl/core/rng.hpp>
 
 #include <algorithm>
 #include <cstdint>

@@ -3,7 +3,7 @@
 // paper is silent, the reference code's). Override by deriving or by assignment:
 //   struct MyParams : grl::AgentParameters { MyParams() { gamma = 0.99; } };
 
-#include <grl/util/fields.hpp>
+#include <grl/core/fields.hpp>
 
 #include <array>
 #include <concepts>
@@ -71,7 +71,7 @@ struct AgentParameters {
   std::uint64_t seed = 1;
 };
 
-/// The field table of AgentParameters (see grl/util/fields.hpp): every key, member and range,
+/// The field table of AgentParameters (see grl/core/fields.hpp): every key, member and range,
 /// in the order configuration files list them. `epsilon` is ε's start value (the paper's ε is
 /// constant: a reader may let it set the end value too). The seed is no field: a run derives
 /// it from its own.

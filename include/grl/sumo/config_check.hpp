@@ -3,7 +3,7 @@
 // field table's ranges, then what ties fields together.
 
 #include <grl/sumo/ramp_config.hpp>
-#include <grl/util/fields.hpp>
+#include <grl/core/fields.hpp>
 
 #include <string>
 

@@ -2,7 +2,7 @@
 // Run-time values of the ramp scenario (docs/semantics.md). Free of libsumo so that
 // configuration code and its tests build without SUMO; the adapter is <grl/sumo/ramp_env.hpp>.
 
-#include <grl/util/fields.hpp>
+#include <grl/core/fields.hpp>
 
 #include <array>
 #include <concepts>
@@ -80,7 +80,7 @@ struct RampScenarioConfig {
   std::string netconvert = "netconvert";  ///< program that builds the network (PATH lookup)
 };
 
-/// The field table of RewardWeights (grl/util/fields.hpp): magnitudes, the reward applies the signs.
+/// The field table of RewardWeights (grl/core/fields.hpp): magnitudes, the reward applies the signs.
 template <class W, class Visitor>
   requires std::same_as<std::remove_const_t<W>, RewardWeights>
 void for_each_field(W& w, Visitor&& v) {

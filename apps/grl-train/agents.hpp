@@ -10,7 +10,7 @@
 #include <grl/rl/agent.hpp>
 #include <grl/rl/agent_checkpoint.hpp>
 #include <grl/rl/agents.hpp>
-#include <grl/nn/random.hpp>
+#include <grl/core/rng.hpp>
 
 #include <cstdint>
 #include <span>

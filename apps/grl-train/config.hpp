@@ -97,7 +97,7 @@ struct TrainConfig {
   std::uint64_t seed = 1;
 };
 
-/// The field table of a run (grl/util/fields.hpp): the agent's fields at the top level (the
+/// The field table of a run (grl/core/fields.hpp): the agent's fields at the top level (the
 /// reference's flat layout), then the run's own, then the nested scenario. `algo` and
 /// `preset` are read before it (the preset's values depend on the algorithm).
 template <class C, class Visitor>

@@ -1,10 +1,10 @@
 #pragma once
-// Reading and writing JSON against the library's field tables (grl/util/fields.hpp): one
+// Reading and writing JSON against the library's field tables (grl/core/fields.hpp): one
 // visitor reads an object's keys with the table's types and ranges, rejecting unknown keys;
 // another writes the same keys back. A bad value becomes a ConfigError naming the dotted
 // key, the value, its JSON type and what was expected; grl-train exits with status 2 on it.
 
-#include <grl/util/fields.hpp>
+#include <grl/core/fields.hpp>
 
 #include <nlohmann/json.hpp>
 
