@@ -1,7 +1,0 @@
-// grl-train's training, --eval and --export for the agents on GraphSAGE
-// (grl::SageArchitecture); network_runs.hpp.
-
-#include "export_npz.hpp"
-#include "run.hpp"
-
-template struct grl::train::NetworkRuns<grl::train::AgentNetwork::sage>;
