@@ -4,7 +4,7 @@
 // the agent's interface, so that they run through the same loop and logs.
 
 #include "config.hpp"
-#include "network_runs.hpp"
+#include "networks.hpp"
 
 #include <grl/io/checkpoint.hpp>
 #include <grl/rl/agent.hpp>
@@ -134,12 +134,12 @@ decltype(auto) with_replay(Algo algo, ReplayKind replay, F&& f) {
 }
 
 /// Calls `f(std::type_identity<Policy>{})` with the policy type of `algo` for environment
-/// `Env`: an agent on the network `Net` names, drawing its batches as `replay` says, or (gcn
-/// only; see agent_network) a baseline. Returns what `f` returns. Each Net instantiates only
-/// its own agents, so that the networks compile in separate translation units.
-template <class Env, AgentNetwork Net, class F>
+/// `Env` and the entry `Network` of the network list: one of the four agents on the entry's
+/// architecture, drawing its batches as `replay` says, or, for BaselineEntry, a baseline.
+/// Returns what `f` returns. Each entry instantiates only its own policies.
+template <class Env, class Network, class F>
 decltype(auto) with_policy(Algo algo, ReplayKind replay, F&& f) {
-  if constexpr (Net == AgentNetwork::gcn) {
+  if constexpr (std::is_same_v<Network, BaselineEntry>) {
     constexpr int N = Env::num_nodes, Fe = Env::num_features;
     switch (algo) {
       case Algo::rule:
@@ -148,11 +148,9 @@ decltype(auto) with_policy(Algo algo, ReplayKind replay, F&& f) {
       case Algo::random: return f(std::type_identity<RandomPolicy<N, Fe>>{});
       default: break;
     }
-    return with_replay<Env, ReferenceArchitecture>(algo, replay, std::forward<F>(f));
+    throw std::logic_error("with_policy: " + std::string(to_string(algo)) + " is not a baseline");
   } else {
-    using Arch = std::conditional_t<Net == AgentNetwork::gcn_self_loops, SelfLoopArchitecture,
-                                    std::conditional_t<Net == AgentNetwork::gat, GatArchitecture, SageArchitecture>>;
-    return with_replay<Env, Arch>(algo, replay, std::forward<F>(f));
+    return with_replay<Env, typename Network::architecture>(algo, replay, std::forward<F>(f));
   }
 }
 

@@ -4,6 +4,7 @@
 // message naming the key, the value and the allowed range.
 
 #include "config_reader.hpp"
+#include "networks.hpp"
 
 #include <grl/rl/parameters.hpp>
 #include <grl/sumo/config_check.hpp>
@@ -45,22 +46,6 @@ inline constexpr std::array<std::string_view, 2> control_mode_names{"rl", "rl_sa
 enum class RewardAssignment : std::uint8_t { team, per_agent };
 inline constexpr std::array<std::string_view, 2> reward_assignment_names{"team", "per_agent"};
 
-/// The agents' network: the paper's (ReferenceArchitecture) or its graph-blind ablation
-/// (SelfLoopArchitecture: the GCN sees only self-loops).
-enum class NetworkArchitecture : std::uint8_t { reference, self_loops };
-inline constexpr std::array<std::string_view, 2> architecture_names{"reference", "self_loops"};
-
-/// The agents' graph layer: the paper's GCN (ReferenceArchitecture, or SelfLoopArchitecture
-/// with architecture=self_loops), graph attention (GatArchitecture) or GraphSAGE
-/// (SageArchitecture); grl/rl/q_network.hpp.
-enum class GraphLayer : std::uint8_t { gcn, gat, sage };
-inline constexpr std::array<std::string_view, 3> graph_layer_names{"gcn", "gat", "sage"};
-
-inline std::string_view to_string(GraphLayer l) {
-  const auto i = static_cast<std::size_t>(l);
-  return i < graph_layer_names.size() ? graph_layer_names[i] : std::string_view("unknown");
-}
-
 /// How the agents draw their batches: uniformly (the paper's) or by prioritized replay (its
 /// α, β and ε are the agent's priority_* keys).
 enum class ReplayKind : std::uint8_t { uniform, prioritized };
@@ -90,8 +75,10 @@ struct TrainConfig {
   sumo::ControlMode train_mode = sumo::ControlMode::rl;
   sumo::ControlMode test_mode = sumo::ControlMode::rl_safe;
   RewardAssignment reward_assignment = RewardAssignment::team;
-  NetworkArchitecture architecture = NetworkArchitecture::reference;
-  GraphLayer graph_layer = GraphLayer::gcn;
+  /// The agents' network: an entry of the list in networks.hpp, chosen by these two keys (indices
+  /// into graph_layer_names and architecture_names; the first of each is the paper's GCN).
+  std::uint8_t architecture = 0;
+  std::uint8_t graph_layer = 0;
   ReplayKind replay = ReplayKind::uniform;
   /// The run's seed: the agent's streams and every episode's SUMO seed derive from it.
   std::uint64_t seed = 1;
@@ -115,6 +102,13 @@ void for_each_field(C& c, Visitor&& v) {
   v.choice("replay", c.replay, replay_names);
   v.integer("seed", c.seed, IntRange::at_least(0));
   v.nested("scenario", c.scenario);
+}
+
+inline std::string_view graph_layer_name(const TrainConfig& c) { return graph_layer_names.at(c.graph_layer); }
+inline std::string_view architecture_name(const TrainConfig& c) { return architecture_names.at(c.architecture); }
+/// The run's entry of the network list (Networks::size for a pair the list lacks).
+inline std::size_t network_index(const TrainConfig& c) {
+  return network_index(graph_layer_name(c), architecture_name(c));
 }
 
 /// Machine facts the validation needs, injectable so tests do not depend on the host.
@@ -172,13 +166,13 @@ inline void validate(const TrainConfig& c, const ConfigLimits& limits = {}) {
   } catch (const ParameterError& e) {
     throw config_error(e, "scenario.");
   }
-  // self_loops is the GCN's graph-blind ablation; attention already weighs the node itself
-  // and SAGE has a root weight for it, so neither has a "self only" variant to name.
-  if (c.architecture == NetworkArchitecture::self_loops && c.graph_layer != GraphLayer::gcn)
-    throw ConfigError("architecture", "key 'architecture' = \"self_loops\" with key 'graph_layer' = \"" +
-                                          std::string(to_string(c.graph_layer)) +
-                                          "\": self_loops is the GCN's graph-blind ablation; expected "
-                                          "architecture \"reference\" or graph_layer \"gcn\"");
+  // Only the pairs of the network list exist (self_loops, say, is the GCN's graph-blind
+  // ablation: attention already weighs the node itself and SAGE has a root weight for it).
+  if (network_index(c) == Networks::size)
+    throw ConfigError("architecture", "key 'architecture' = \"" + std::string(architecture_name(c)) +
+                                          "\" with key 'graph_layer' = \"" + std::string(graph_layer_name(c)) +
+                                          "\": no such network; expected one of the graph layers with their "
+                                          "architectures " + network_choices());
   const auto& a = c.agent;
   if (a.replay_start_size > a.replay_capacity)  // the library allows it; a training run would never learn
     throw ConfigError("replay_start_size",

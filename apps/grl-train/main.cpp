@@ -9,13 +9,15 @@
 #include "config.hpp"
 #include "export_npz.hpp"
 #include "gui.hpp"
-#include "run.hpp"
+#include "run_options.hpp"
+#include "runs.hpp"
 
 #include <grl/io/binary.hpp>
 #include <grl/replay/replay_buffer.hpp>
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -204,9 +206,11 @@ int main(int argc, char** argv) {
       file->merge_patch(parse_set(s));
     }
     ConfigLimits limits;
-    // The replay's real entry size: what replay_capacity will cost when the buffer is full.
-    limits.bytes_per_transition =
-        grl::ReplayBuffer<Environment::num_nodes, Environment::num_features, float>::bytes_per_transition;
+    // The replay's real entry size: what replay_capacity will cost when the buffer is full
+    // (the largest over the scenarios, whose graphs differ in size).
+    limits.bytes_per_transition = []<class... S>(EntryList<S...>) {
+      return std::max({grl::ReplayBuffer<S::sizes::num_nodes, S::sizes::num_features, float>::bytes_per_transition...});
+    }(Scenarios{});
     cfg = make_config(file ? &*file : nullptr, flags, (opts.out / "sumo").string(), limits);
     if (eval && eval_checkpoint.empty() && !is_baseline(cfg.algo))
       throw ConfigError("eval", "--algo " + std::string(to_string(cfg.algo)) +

@@ -8,9 +8,13 @@
 
 #include "agents.hpp"
 #include "config.hpp"
-#include "run.hpp"
+#include "networks.hpp"
+#include "scenarios.hpp"
+#include "trainer_state.hpp"
 
 #include <grl/io/checkpoint.hpp>
+#include <grl/rl/agent_checkpoint.hpp>
+#include <grl/sumo/libsumo_backend.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -24,6 +28,10 @@
 namespace {
 
 using namespace grl::train;
+
+/// The probe's states are the ramp's; its network is any entry of the list.
+using Ramp = entry_named<Scenarios, "ramp">;
+using Environment = Ramp::environment<grl::sumo::Libsumo>;
 
 /// One AV in slot num_hv (no other vehicle): [v/vmax, x/L, lane one-hot, intention one-hot].
 template <class Obs>
@@ -70,9 +78,8 @@ int main(int argc, char** argv) {
         grl::load_checkpoint(agent, dir / checkpoint_name);
         const char* names[] = {"left", "straight", "right"};
         // The network: the GCN's architecture (reference, self_loops), else the graph layer.
-        const std::string_view network = cfg.graph_layer == GraphLayer::gcn
-                                             ? architecture_names[static_cast<std::size_t>(cfg.architecture)]
-                                             : to_string(cfg.graph_layer);
+        const std::string_view network = graph_layer_name(cfg) == graph_layer_names[0] ? architecture_name(cfg)
+                                                                                       : graph_layer_name(cfg);
         std::printf("%s (%s, %s): one AV, speed 0.8 v_max, no other vehicle\n", std::string(to_string(cfg.algo)).c_str(),
                     cfg.preset.c_str(), std::string(network).c_str());
         std::printf("ramp  x (m)  lane  greedy     Q(left)  Q(straight)  Q(right)\n");
@@ -94,8 +101,9 @@ int main(int argc, char** argv) {
         return 2;
       }
     };
-    return with_agent_network(
-        cfg, [&](auto net) { return with_policy<Environment, decltype(net)::value>(cfg.algo, cfg.replay, probe); });
+    return visit_entry<Networks>(network_index(cfg), [&]<class Network>(std::type_identity<Network>) {
+      return with_policy<Environment, Network>(cfg.algo, cfg.replay, probe);
+    });
   } catch (const grl::io::CheckpointError& e) {
     std::cerr << "grl-probe: " << e.what() << "\n";
     return 3;

@@ -3,6 +3,7 @@
 // config.json (the effective configuration), meta.json (provenance) and `done` (written last,
 // so a directory without it is an incomplete run: scripts/sweep relies on that).
 
+#include "build_info.hpp"
 #include "config.hpp"
 
 #include <grl/io/files.hpp>
@@ -15,10 +16,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#ifndef GRL_GIT_COMMIT
-#define GRL_GIT_COMMIT ""
-#endif
 
 namespace grl::train {
 
@@ -61,8 +58,8 @@ inline ordered_json make_meta(const TrainConfig& c, const std::vector<std::strin
                               const std::string& sumo_version, int num_av) {
   ordered_json m;
   m["grl_version"] = version_string;
-  m["git_commit"] = std::string(GRL_GIT_COMMIT).empty() ? ordered_json(nullptr)
-                                                        : ordered_json(GRL_GIT_COMMIT);
+  const std::string commit = git_commit();
+  m["git_commit"] = commit.empty() ? ordered_json(nullptr) : ordered_json(commit);
   m["sumo_version"] = sumo_version.empty() ? ordered_json(nullptr) : ordered_json(sumo_version);
   m["algo"] = std::string(to_string(c.algo));
   m["preset"] = c.preset;

@@ -5,6 +5,7 @@
 
 #include "config.hpp"
 #include "progress.hpp"
+#include "run_options.hpp"
 #include "run_files.hpp"
 #include "train_loop.hpp"
 
@@ -16,24 +17,6 @@
 #include <vector>
 
 namespace grl::train {
-
-/// A command line that contradicts the state of the output directory (exit status 2).
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-struct RunOptions {
-  std::filesystem::path out = "grl-train-out";
-  std::filesystem::path resume;  ///< empty: a new run
-  std::int64_t checkpoint_every = 50;
-  std::int64_t stop_after = 0;  ///< > 0: stop (with a checkpoint) after this many training episodes
-  bool quiet = false;
-  bool force = false;
-  bool trajectories = false;  ///< test/eval episodes also write fcd.xml and actions.csv
-  bool gui = false;           ///< --eval in sumo-gui (the TraCI back end)
-  std::vector<std::string> argv;
-};
 
 /// A new run: refuses to overwrite another run's results unless --force, then writes
 /// config.json and meta.json. Called only after the configuration was validated.

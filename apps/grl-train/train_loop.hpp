@@ -73,10 +73,10 @@ class TrainLoop {
       throw io::CheckpointError(reader.what() + ": belongs to another configuration than " +
                                 (out_ / "config.json").string() + ": " +
                                 first_difference(s.config_key, state_.config_key));
-    if (s.phase == 0 && s.train_done > cfg_.episodes)
+    if (s.phase == Phase::training && s.train_done > cfg_.episodes)
       throw io::CheckpointError(reader.what() + ": holds " + std::to_string(s.train_done) +
                                 " training episodes, more than --episodes " + std::to_string(cfg_.episodes));
-    if (s.phase == 1 && s.train_done != cfg_.episodes)
+    if (s.phase == Phase::testing && s.train_done != cfg_.episodes)
       throw io::CheckpointError(reader.what() + ": training finished after " + std::to_string(s.train_done) +
                                 " episodes; a finished training cannot be extended to " +
                                 std::to_string(cfg_.episodes));
@@ -84,7 +84,7 @@ class TrainLoop {
     state_ = std::move(s);
     resumed_ = true;
     progress_.note("resuming " + path.string() + ": " + std::to_string(state_.train_done) +
-                   " training episodes done" + (state_.phase == 1 ? ", testing" : ""));
+                   " training episodes done" + (state_.phase == Phase::testing ? ", testing" : ""));
   }
 
   /// Loads the policy's state from a checkpoint of the same shape (a training run's, without
@@ -121,7 +121,7 @@ class TrainLoop {
     const auto baseline = cfg_.algo == Algo::rule ? sumo::ControlMode::rule_based
                                                   : sumo::ControlMode::rule_based_reference;
     const bool rule = sumo_steers(cfg_.algo);
-    if (state_.phase == 0) {
+    if (state_.phase == Phase::training) {
       if (const int rc = train(rule ? baseline : cfg_.train_mode); rc >= 0) return rc;
     }
     if (const int rc = test(test_mode()); rc >= 0) return rc;
@@ -151,9 +151,9 @@ class TrainLoop {
     const auto start = clock::now();
     while (state_.train_done < cfg_.episodes) {
       const std::int64_t e = state_.train_done + 1;
-      const EpisodeRow row = episode(*env, e, episode_seed(cfg_.scenario.seed, 0, e), true);
+      const EpisodeRow row = episode<true>(*env, e, episode_seed(cfg_.scenario.seed, Phase::training, e));
       const auto t_io = clock::now();
-      log.write(row.values());
+      log.write(row_values(row));
       state_.timing.io += seconds(t_io, clock::now());
       ++this_process;
       report("train", row, cfg_.episodes, e, start, this_process);
@@ -164,7 +164,7 @@ class TrainLoop {
       if (!last && (stop || (every_ > 0 && e % every_ == 0))) checkpoint(true);
       if (!last && stop) return stopped();
     }
-    state_.phase = 1;
+    state_.phase = Phase::testing;
     checkpoint(false);
     return detail::stop_signal != 0 ? stopped() : -1;
   }
@@ -181,10 +181,10 @@ class TrainLoop {
         env->set_episode_options({"--fcd-output", std::filesystem::absolute(trajectory_dir / "fcd.xml").string()});
         recorder_.begin();
       }
-      const EpisodeRow row = episode(*env, e, episode_seed(cfg_.scenario.seed, 1, e), false);
+      const EpisodeRow row = episode<false>(*env, e, episode_seed(cfg_.scenario.seed, Phase::testing, e));
       if (trajectories_) write_text_atomic(trajectory_dir / "actions.csv", recorder_.csv());
       const auto t_io = clock::now();
-      log.write(row.values());
+      log.write(row_values(row));
       state_.timing.io += seconds(t_io, clock::now());
       report("test", row, cfg_.test_episodes, (evaluating_ ? 0 : cfg_.episodes) + e, start, e);
       if (detail::stop_signal != 0 && e < cfg_.test_episodes) return stopped();
@@ -221,15 +221,23 @@ class TrainLoop {
     void after_observe() { lap(t.observe); }
   };
 
-  EpisodeRow episode(Env& env, std::int64_t number, std::uint64_t seed, bool learn) {
+  /// One episode: a learning one (training) or a greedy one (testing, --eval), which compiles
+  /// no learning, so the units that only evaluate hold no update.
+  template <bool Learn>
+  EpisodeRow episode(Env& env, std::int64_t number, std::uint64_t seed) {
     auto& t = state_.timing;
     const auto t_start = clock::now();
     EpisodeRow row;
     row.episode = number;
-    const RewardSignal signal =
-        cfg_.reward_assignment == RewardAssignment::per_agent ? RewardSignal::per_agent : RewardSignal::shared;
-    ActionRecorder<Env>* recorder = trajectories_ && !learn ? &recorder_ : nullptr;
-    row.reward = run_episode(policy_, env, seed, learn, signal, EpisodeHook{t, row, env, t_start, recorder}).total_reward;
+    ActionRecorder<Env>* recorder = trajectories_ && !Learn ? &recorder_ : nullptr;
+    EpisodeHook hook{t, row, env, t_start, recorder};
+    if constexpr (Learn) {
+      const RewardSignal signal =
+          cfg_.reward_assignment == RewardAssignment::per_agent ? RewardSignal::per_agent : RewardSignal::shared;
+      row.reward = learning_episode(policy_, env, seed, signal, hook).total_reward;
+    } else {
+      row.reward = greedy_episode(policy_, env, seed, hook).total_reward;
+    }
     const EpisodeStats stats = policy_.take_episode_stats();
     const auto& m = env.metrics();
     row.steps = m.steps;
@@ -244,7 +252,7 @@ class TrainLoop {
     row.commands_blocked = m.commands_blocked;
     row.loss = stats.mean_loss;
     row.average_q = stats.average_q;
-    row.epsilon = learn ? policy_.epsilon() : 0.0;
+    row.epsilon = Learn ? policy_.epsilon() : 0.0;
     row.wall_seconds = seconds(t_start, clock::now());
     t.episodes += row.wall_seconds;
     last_updates_ = stats.updates;

@@ -14,6 +14,10 @@
 namespace grl::train {
 
 inline constexpr const char* checkpoint_name = "checkpoint.grl";
+
+/// Where a training run is; stored as one byte (0, 1) in the checkpoint and mixed into the
+/// episodes' SUMO seeds.
+enum class Phase : std::uint8_t { training = 0, testing = 1 };
 inline constexpr std::uint32_t trainer_section_version = 1;
 
 /// Seconds spent per part of the run, summed over the episodes (the README's split).
@@ -28,14 +32,14 @@ struct Timing {
 /// The loop's own state in a checkpoint (section "trainer").
 struct TrainerState {
   std::string config_key;     ///< the effective configuration without the episode counts
-  std::uint8_t phase = 0;     ///< 0 training, 1 testing
+  Phase phase = Phase::training;
   std::int64_t train_done = 0;
   Timing timing{};
 
   void write(io::ByteWriter& w) const {
     w.put<std::uint32_t>(trainer_section_version);
     w.put_string(config_key);
-    w.put<std::uint8_t>(phase);
+    w.put<std::uint8_t>(static_cast<std::uint8_t>(phase));
     w.put<std::int64_t>(train_done);
     for (double t : {timing.sumo, timing.act, timing.observe, timing.io, timing.episodes}) w.put<double>(t);
   }
@@ -47,13 +51,14 @@ struct TrainerState {
                                 ", this grl-train reads version " + std::to_string(trainer_section_version));
     TrainerState s;
     s.config_key = r.get_string("configuration", 1 << 20);
-    s.phase = r.get<std::uint8_t>("phase");
+    const auto phase = r.get<std::uint8_t>("phase");
     s.train_done = r.get<std::int64_t>("training episodes done");
     for (double* t : {&s.timing.sumo, &s.timing.act, &s.timing.observe, &s.timing.io, &s.timing.episodes})
       *t = r.get<double>("timing");
-    if (s.phase > 1 || s.train_done < 0)
-      throw io::CheckpointError(r.what() + ": phase " + std::to_string(s.phase) + ", episodes done " +
+    if (phase > static_cast<std::uint8_t>(Phase::testing) || s.train_done < 0)
+      throw io::CheckpointError(r.what() + ": phase " + std::to_string(phase) + ", episodes done " +
                                 std::to_string(s.train_done) + "; expected phase 0 or 1 and a count >= 0");
+    s.phase = static_cast<Phase>(phase);
     if (r.remaining() != 0)
       throw io::CheckpointError(r.what() + ": " + std::to_string(r.remaining()) + " unexpected trailing bytes");
     return s;
@@ -93,7 +98,7 @@ inline std::string first_difference(const std::string& in_checkpoint, const std:
 
 /// SUMO's seed for an episode: a function of the run seed, the phase and the episode number
 /// only, so a resumed run draws the same traffic (splitmix64 finaliser).
-inline std::uint64_t episode_seed(std::uint64_t run_seed, int phase, std::int64_t episode) {
+inline std::uint64_t episode_seed(std::uint64_t run_seed, Phase phase, std::int64_t episode) {
   std::uint64_t z = run_seed * 0x9e3779b97f4a7c15ULL + static_cast<std::uint64_t>(phase) * 0x632be59bd9b4e019ULL +
                     static_cast<std::uint64_t>(episode);
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;

@@ -8,6 +8,7 @@ if(TARGET grl_train_app)
   grl_add_doctest(train_config SOURCES test_config.cpp LIBS grl_train_app LABELS train)
   # --export's arrays (network_arrays.hpp is free of libsumo, like the configuration).
   grl_add_doctest(train_network_arrays SOURCES test_network_arrays.cpp LIBS grl_train_app LABELS train)
+  grl_add_doctest(train_episode_row SOURCES test_episode_row.cpp LIBS grl_train_app LABELS train)
 else()
   grl_missing("train_config and train_network_arrays are not built: they need the applications' headers (GRL_BUILD_APPS=ON) and nlohmann_json 3 (Debian package nlohmann-json3-dev)")
 endif()
@@ -41,6 +42,12 @@ if(TARGET grl-train)
                                GRL_PROBE_EXE="$<TARGET_FILE:grl-probe>")
     add_dependencies(train_${_suite} grl-train grl-probe)
   endforeach()
+  # The units that only evaluate (--gui's, grl-probe) compile no learning; each network's
+  # training unit holds its own eight agents and no other's (nm -C on the objects).
+  add_test(NAME train:apps_eval_units_compile_no_update
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_unit_symbols.py
+            $<TARGET_OBJECTS:grl-train> $<TARGET_OBJECTS:grl-probe>)
+  set_tests_properties(train:apps_eval_units_compile_no_update PROPERTIES LABELS train)
   if(GRL_XVFB_RUN)
     target_compile_definitions(train_gui PRIVATE GRL_XVFB_RUN="${GRL_XVFB_RUN}")
   endif()

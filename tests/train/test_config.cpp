@@ -2,10 +2,16 @@
 // named by key, value and range.
 
 #include "config.hpp"
+#include "networks.hpp"
+#include "scenarios.hpp"
 
 #include <doctest/doctest.h>
 
+#include <array>
+#include <stdexcept>
 #include <string>
+#include <string_view>
+#include <type_traits>
 #include <utility>
 
 using namespace grl::train;
@@ -127,7 +133,7 @@ TEST_CASE("to_json and make_config round-trip every value exactly") {
   CHECK(b.train_mode == grl::sumo::ControlMode::rl_safe);
   CHECK(b.test_mode == grl::sumo::ControlMode::rl);
   CHECK(b.reward_assignment == RewardAssignment::per_agent);
-  CHECK(b.architecture == NetworkArchitecture::self_loops);
+  CHECK(architecture_name(b) == "self_loops");
   CHECK(b.scenario.agent_exit_bonus == 2.5);
 }
 
@@ -136,7 +142,7 @@ TEST_CASE("defaults: train without, test with the safety filter, team reward, th
   CHECK(c.train_mode == grl::sumo::ControlMode::rl);
   CHECK(c.test_mode == grl::sumo::ControlMode::rl_safe);
   CHECK(c.reward_assignment == RewardAssignment::team);
-  CHECK(c.architecture == NetworkArchitecture::reference);
+  CHECK(architecture_name(c) == "reference");
   CHECK(c.scenario.agent_exit_bonus == 0.0);
   check_rejected(R"({"train_mode": "rule_based"})", "train_mode", "expected one of rl, rl_safe");
   check_rejected(R"({"reward_assignment": "shared"})", "reward_assignment", "expected one of team, per_agent");
@@ -145,21 +151,24 @@ TEST_CASE("defaults: train without, test with the safety filter, team reward, th
 }
 
 TEST_CASE("graph_layer: the paper's GCN by default, gat and sage read back, self_loops only with gcn") {
-  CHECK(make_config(nullptr, {}, "w", limits).graph_layer == GraphLayer::gcn);
-  CHECK(to_json(make_config(nullptr, {}, "w", limits))["graph_layer"] == "gcn");
-  for (const auto& [name, layer] : {std::pair{"gcn", GraphLayer::gcn}, std::pair{"gat", GraphLayer::gat},
-                                    std::pair{"sage", GraphLayer::sage}}) {
+  const TrainConfig d = make_config(nullptr, {}, "w", limits);
+  CHECK(graph_layer_name(d) == "gcn");
+  CHECK(network_index(d) == Networks::index_of("gcn"));
+  CHECK(to_json(d)["graph_layer"] == "gcn");
+  for (const char* name : {"gcn", "gat", "sage"}) {
     CAPTURE(name);
     const TrainConfig c = from_text(std::string(R"({"graph_layer": ")") + name + "\"}");
-    CHECK(c.graph_layer == layer);
-    CHECK(c.architecture == NetworkArchitecture::reference);
+    CHECK(graph_layer_name(c) == name);
+    CHECK(architecture_name(c) == "reference");
+    CHECK(network_index(c) == Networks::index_of(name));
     CHECK(to_json(c)["graph_layer"] == name);
-    CHECK(from_text(to_json(c).dump()).graph_layer == layer);
+    CHECK(graph_layer_name(from_text(to_json(c).dump())) == name);
   }
   check_rejected(R"({"graph_layer": "gin"})", "graph_layer", "expected one of gcn, gat, sage");
   check_rejected(R"({"graph_layer": 1})", "graph_layer", "expected one of gcn, gat, sage");
-  CHECK(from_text(R"({"graph_layer": "gcn", "architecture": "self_loops"})").architecture ==
-        NetworkArchitecture::self_loops);
+  const TrainConfig s = from_text(R"({"graph_layer": "gcn", "architecture": "self_loops"})");
+  CHECK(architecture_name(s) == "self_loops");
+  CHECK(network_index(s) == Networks::index_of("gcn_self_loops"));
   for (const char* layer : {"gat", "sage"}) {
     CAPTURE(layer);
     const ConfigError e =
@@ -169,8 +178,27 @@ TEST_CASE("graph_layer: the paper's GCN by default, gat and sage read back, self
     CHECK(e.key() == "architecture");
     CHECK(msg.find("'architecture' = \"self_loops\"") != std::string::npos);
     CHECK(msg.find(std::string("'graph_layer' = \"") + layer + "\"") != std::string::npos);
-    CHECK(msg.find("graph-blind ablation") != std::string::npos);
+    CHECK(msg.find("no such network") != std::string::npos);
+    CHECK(msg.find("gcn (reference, self_loops), gat (reference), sage (reference)") != std::string::npos);
   }
+}
+
+TEST_CASE("the network list: names, the configuration's values and the pairs derive from it") {
+  CHECK(Networks::names == std::array<std::string_view, 4>{"gcn", "gcn_self_loops", "gat", "sage"});
+  CHECK(graph_layer_names == std::array<std::string_view, 3>{"gcn", "gat", "sage"});
+  CHECK(architecture_names == std::array<std::string_view, 2>{"reference", "self_loops"});
+  CHECK(network_index("gcn", "self_loops") == 1);
+  CHECK(network_index("sage", "reference") == 3);
+  CHECK(network_index("gat", "self_loops") == Networks::size);
+  static_assert(std::is_same_v<entry_named<Networks, "gat">::architecture, grl::GatArchitecture>);
+  static_assert(std::is_same_v<entry_named<Networks, "gcn_self_loops">::architecture, grl::SelfLoopArchitecture>);
+  static_assert(Scenarios::names[0] == "ramp");
+  // The run-time dispatch reaches the entry at the index, and only valid indices.
+  const auto name_at = [](std::size_t i) {
+    return visit_entry<Networks>(i, []<class E>(std::type_identity<E>) { return std::string(E::name); });
+  };
+  CHECK(name_at(2) == "gat");
+  CHECK_THROWS_AS(name_at(Networks::size), std::out_of_range);
 }
 
 TEST_CASE("replay and n-step keys: uniform one-step by default, read back exactly, ranges named") {

@@ -31,6 +31,7 @@ namespace grl::io {
 /// One cell: an integer (counts, episode numbers) or a real.
 class MetricValue {
  public:
+  MetricValue() : MetricValue(std::int64_t{0}) {}  // so that rows can be std::arrays filled in place
   MetricValue(std::int64_t v) : is_integer_(true), i_(v) {}  // NOLINT: implicit on purpose
   MetricValue(int v) : MetricValue(static_cast<std::int64_t>(v)) {}
   MetricValue(std::uint64_t v) : MetricValue(static_cast<std::int64_t>(v)) {}
