@@ -127,19 +127,30 @@ def without_run_keys(extra):
     return kept
 
 
-def run_args(entry, seed, out, extra=(), preset=None):
-    """grl-train's arguments (after the executable) for the run of `entry` with `seed` in `out`.
-    When `out` holds a checkpoint the run resumes from it with `extra` less its RUN_KEYS; else
-    it starts afresh (--force) with the entry's arguments, the seed, `--preset preset` when
-    given, and `extra` as it is."""
-    base = ["--quiet", "--out", out]
-    checkpoint = os.path.join(out, CHECKPOINT)
-    if os.path.exists(checkpoint):
-        return base + ["--resume", checkpoint] + without_run_keys(extra)
-    fresh = base + train_args(entry) + ["--seed", str(seed), "--force"]
+def fresh_args(entry, seed, out, extra=(), preset=None):
+    """grl-train's arguments (after the executable) that start the run of `entry` with `seed`
+    in `out` afresh (--force): the entry's arguments, the seed, `--preset preset` when given,
+    and `extra` as it is."""
+    fresh = ["--quiet", "--out", out] + train_args(entry) + ["--seed", str(seed), "--force"]
     if preset:
         fresh += ["--preset", preset]
     return fresh + list(extra)
+
+
+def run_args(entry, seed, out, extra=(), preset=None):
+    """grl-train's arguments for the run in `out`: when `out` holds a checkpoint the run
+    resumes from it with `extra` less its RUN_KEYS, else fresh_args."""
+    checkpoint = os.path.join(out, CHECKPOINT)
+    if os.path.exists(checkpoint):
+        return ["--quiet", "--out", out, "--resume", checkpoint] + without_run_keys(extra)
+    return fresh_args(entry, seed, out, extra, preset)
+
+
+def lock_path(out):
+    """The lock file of the run in `out`: beside the directory, not in it, so that it names
+    no file grl-train keeps or removes in its --out. scripts/sweep and slurm-sweep.sh take
+    this one lock (flock, exclusive) for as long as they run the run."""
+    return os.path.normpath(out) + ".lock"
 
 
 def label(entry):

@@ -39,8 +39,10 @@
 # (grl-train refuses them with --resume: the run keeps its config.json); any other run starts
 # afresh with all of EXTRA. Resubmitting the same array therefore completes an interrupted
 # sweep; then: scripts/report "$SWEEP". A run directory is locked while a task runs it
-# (flock on SWEEP/<entry>/seed<N>/.lock, which works on local disks and NFSv4); a second task
-# on the same directory, e.g. from a second submission, leaves it to the first and says so.
+# (flock on SWEEP/<entry>/seed<N>.lock, beside the run directory, which works on local disks
+# and NFSv4; scripts/sweep takes the same lock, so the two never run one run twice at once); a
+# second task on the same directory, e.g. from a second submission, leaves it to the first
+# and says so.
 # log.txt holds the latest attempt (its command line first); the attempt before it is kept as
 # log.previous.txt.
 #
@@ -148,9 +150,9 @@ for algo in "${algos[@]}"; do
     continue
   fi
   mkdir -p "$out"
-  exec {lock}>"$out/.lock"
+  exec {lock}>"$out.lock"  # beside the run directory: no file of grl-train's --out
   if ! flock -n "$lock"; then
-    echo "$me: $algo seed $seed: $out is being run by another task (its lock $out/.lock is" \
+    echo "$me: $algo seed $seed: $out is being run by another task (its lock $out.lock is" \
       "held); left to it" >&2
     exec {lock}>&-
     status=1

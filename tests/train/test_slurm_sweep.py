@@ -230,7 +230,7 @@ def check_logs_and_failures(task):
 def check_lock(task):
     """A run directory another task holds is left to it; the task's other runs go on."""
     os.makedirs(task.out("dqn"))
-    with open(os.path.join(task.out("dqn"), ".lock"), "w") as lock:
+    with open(task.out("dqn") + ".lock", "w") as lock:  # scripts/sweep's lock too
         fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
         r = task.run(ALGOS="dqn rule")
     assert r.returncode == 1, r

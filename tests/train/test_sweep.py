@@ -9,25 +9,94 @@ resuming checkpointed ones, a failing run making the sweep fail and a second cal
 the rest; an ablation entry's grl-train arguments; --preset on fresh runs only;
 --config/--preset/--algo/--seed/--set and their values dropped on resume; bad arguments
 rejected with exit 2 and a message naming them; --grid's cross product, one sweep directory
-per combination with its --set values. Everything happens in a fresh directory under
+per combination with its --set values; stale runs (config.json differs from the sweep's
+--print-config, run-local keys aside) refused with the key named, or rerun with
+--rerun-stale; a second sweep leaving a locked run alone; SIGTERM, SIGHUP and Ctrl-C reaching
+the stand-in as one checkpointing signal, waited for, no orphan. Everything happens in a fresh directory under
 WORK_DIR, removed at the end. (scripts/slurm-sweep.sh: test_slurm_sweep.py.)
 """
 
+import json
 import os
 import shlex
+import signal
 import subprocess
 import sys
+import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "support"))
 from stand_in import scratch  # noqa: E402  (tests/support/stand_in.py)
 
-FAKE = """#!/bin/sh
-# Stand-in grl-train: records its arguments, then behaves as the run's seed asks.
-out=""; prev=""
-for a in "$@"; do [ "$prev" = "--out" ] && out="$a"; prev="$a"; done
-echo "$@" >> "$out/args.txt"
-case "$*" in *"--seed 3"*) [ -n "$FAIL_SEED3" ] && exit 1;; esac
-touch "$out/done"
+FAKE = r"""#!/usr/bin/python3
+# Stand-in grl-train. --print-config prints a configuration made from its arguments, as
+# grl-train's has them (a resume: the run's config.json with the episode counts given). A run
+# records its arguments in OUT/args.txt and writes OUT/config.json; then with FAIL_SEED3 set
+# seed 3 exits 1; with FAKE_WAIT set it trains until SIGINT or SIGTERM like grl-train (OUT/
+# training holds its pid; the first signal finishes the "episode", the signals it got go to
+# OUT/signals.json), leaves a checkpoint and exits 128 + the first; else it writes `done`.
+import argparse, json, os, signal, sys, time
+ap = argparse.ArgumentParser(allow_abbrev=False)
+for o in ("--out", "--resume", "--algo", "--preset", "--seed", "--config"):
+    ap.add_argument(o)
+ap.add_argument("--episodes", type=int)
+ap.add_argument("--test-episodes", type=int)
+ap.add_argument("--set", action="append", default=[])
+for o in ("--quiet", "--force", "--print-config"):
+    ap.add_argument(o, action="store_true")
+a, _ = ap.parse_known_args()
+if a.resume:
+    if a.set or a.algo or a.preset or a.seed or a.config:
+        sys.exit("stand-in: run keys with --resume")
+    with open(os.path.join(a.out, "config.json")) as f:
+        c = json.load(f)
+else:
+    c = {"algo": a.algo or "d3qn", "preset": a.preset or "paper", "episodes": 150,
+         "test_episodes": 10, "seed": int(a.seed or 1),
+         "scenario": {"hv_inflow": 0.3, "work_dir": os.path.join(a.out, "sumo"),
+                      "netconvert": "netconvert"}}
+    for assignment in a.set:
+        key, _, value = assignment.partition("=")
+        *parents, last = key.split(".")
+        node = c
+        for p in parents:
+            node = node.setdefault(p, {})
+        try:
+            node[last] = json.loads(value)
+        except ValueError:
+            node[last] = value
+for k in ("episodes", "test_episodes"):
+    if getattr(a, k) is not None:
+        c[k] = getattr(a, k)
+if a.print_config:
+    print(json.dumps(c, indent=2))
+    sys.exit(0)
+with open(os.path.join(a.out, "args.txt"), "a") as f:
+    f.write(" ".join(sys.argv[1:]) + "\n")
+if not a.resume:
+    for name in ("done", "checkpoint.grl"):
+        if os.path.exists(os.path.join(a.out, name)):
+            os.remove(os.path.join(a.out, name))
+with open(os.path.join(a.out, "config.json"), "w") as f:
+    json.dump(c, f)
+if os.environ.get("FAIL_SEED3") and c["seed"] == 3:
+    sys.exit(1)
+if os.environ.get("FAKE_WAIT"):
+    got = []
+    def on_signal(sig, frame):
+        got.append(sig)
+    for s in (signal.SIGTERM, signal.SIGINT):
+        signal.signal(s, on_signal)
+    with open(os.path.join(a.out, "training.tmp"), "w") as f:
+        f.write(str(os.getpid()))
+    os.rename(os.path.join(a.out, "training.tmp"), os.path.join(a.out, "training"))
+    while not got:
+        time.sleep(0.02)
+    time.sleep(0.5)  # the episode's end: the sweep has to wait for it
+    with open(os.path.join(a.out, "signals.json"), "w") as f:
+        json.dump(got, f)
+    open(os.path.join(a.out, "checkpoint.grl"), "w").close()
+    sys.exit(128 + got[0])
+open(os.path.join(a.out, "done"), "w").close()
 """
 
 # Written out here rather than imported from grid.py, so a change to the default grid has to
@@ -45,6 +114,17 @@ def recorded_args(sweep, entry, seed):
         lines = f.read().splitlines()
     assert len(lines) == 1, (entry, seed, lines)  # grl-train ran exactly once for this run
     return lines[0].split()
+
+
+def left_behind(fake, out, marker, args):
+    """A run as an earlier sweep left it: config.json as grl-train would write it for `args`
+    (a fresh run's arguments), and `marker` (done or checkpoint.grl)."""
+    os.makedirs(out, exist_ok=True)
+    r = run([fake, "--out", out, *args, "--print-config"])
+    assert r.returncode == 0, r
+    with open(os.path.join(out, "config.json"), "w") as f:
+        f.write(r.stdout)
+    open(os.path.join(out, marker), "w").close()
 
 
 def check_grid_cli(grid_py):
@@ -91,10 +171,10 @@ def check_grid_command(grid_py, work):
 
 def check_default_grid(script, fake, sweep):
     # One run already complete, one interrupted with a checkpoint.
-    os.makedirs(os.path.join(sweep, "dqn", "seed1"))
-    open(os.path.join(sweep, "dqn", "seed1", "done"), "w").close()
-    os.makedirs(os.path.join(sweep, "d3qn", "seed2"))
-    open(os.path.join(sweep, "d3qn", "seed2", "checkpoint.grl"), "w").close()
+    left_behind(fake, os.path.join(sweep, "dqn", "seed1"), "done",
+                ["--algo", "dqn", "--seed", "1", "--episodes", "2"])
+    left_behind(fake, os.path.join(sweep, "d3qn", "seed2"), "checkpoint.grl",
+                ["--algo", "d3qn", "--seed", "2", "--episodes", "2"])
 
     env = dict(os.environ, FAIL_SEED3="1")
     r = run([sys.executable, script, "--out", sweep, "--jobs", "2", "--grl-train", fake,
@@ -122,7 +202,8 @@ def check_default_grid(script, fake, sweep):
         assert failed in r.stdout, (entry, r.stdout)
 
     # Again without the fault: only the eight failed seed-3 runs are left.
-    r = run([sys.executable, script, "--out", sweep, "--grl-train", fake])
+    r = run([sys.executable, script, "--out", sweep, "--grl-train", fake,
+             "--", "--episodes", "2"])
     assert r.returncode == 0, r
     assert "8 runs to do, 16 already complete" in r.stdout, r.stdout
 
@@ -130,10 +211,11 @@ def check_default_grid(script, fake, sweep):
 def check_ablation_preset_and_resume(script, fake, sweep):
     """A self-loops entry's arguments; --preset and --set on the fresh run only."""
     resumed = os.path.join(sweep, "d3qn_self_loops", "seed2")
-    os.makedirs(resumed)
-    open(os.path.join(resumed, "checkpoint.grl"), "w").close()
     extra = ["--set", "scenario.hv_inflow=0.2", "--set=agent.gamma=0.9",
              "--config", "my.json", "--episodes", "2"]
+    left_behind(fake, resumed, "checkpoint.grl",
+                ["--algo", "d3qn", "--set", "architecture=self_loops", "--seed", "2",
+                 "--preset", "reference_code", *extra])
     r = run([sys.executable, script, "--out", sweep, "--algos", "d3qn_self_loops",
              "--seeds", "1", "2", "--preset", "reference_code", "--grl-train", fake,
              "--", *extra])
@@ -157,8 +239,9 @@ def check_ablation_preset_and_resume(script, fake, sweep):
         [fake, "--quiet", "--out", os.path.join(sweep, "dqn", "seed5"), "--algo", "dqn",
          "--seed", "5", "--force", "--algo", "x", "--seed", "9", "--preset", "tuned",
          "--seed=4", "--threads", "1"]), r.stdout  # a fresh run passes EXTRA unchanged
-    os.makedirs(os.path.join(sweep, "dqn", "seed5"))
-    open(os.path.join(sweep, "dqn", "seed5", "checkpoint.grl"), "w").close()
+    left_behind(fake, os.path.join(sweep, "dqn", "seed5"), "checkpoint.grl",
+                ["--algo", "dqn", "--seed", "5", "--algo", "x", "--seed", "9",
+                 "--preset", "tuned", "--seed=4", "--threads", "1"])
     r = run([sys.executable, script, "--out", sweep, "--algos", "dqn", "--seeds", "5",
              "--grl-train", fake, "--dry-run", "--", "--algo", "x", "--seed", "9",
              "--preset", "tuned", "--seed=4", "--threads", "1"])
@@ -190,8 +273,130 @@ def check_grid_axes(script, fake, sweep):
     # Completed combinations are skipped like any completed run.
     r = run([sys.executable, script, "--out", sweep, "--algos", "dqn", "rule", "--seeds", "1",
              "--grid", "gamma=0.9,0.99", "--grid", "scenario.hv_inflow=0.2,0.3,0.4",
-             "--grl-train", fake])
+             "--grl-train", fake, "--", "--episodes", "2"])
     assert r.returncode == 0 and "0 runs to do, 12 already complete" in r.stdout, r
+
+
+def check_stale(script, fake, sweep):
+    """A finished or interrupted run is taken only when its config.json is the one the sweep
+    asks for now (run-local keys aside); else the sweep refuses, or reruns with --rerun-stale."""
+    def sweep_with(*extra, flags=()):
+        return run([sys.executable, script, "--out", sweep, "--algos", "dqn", "--seeds", "1", "2",
+                    "--grl-train", fake, *flags, "--", *extra])
+
+    r = sweep_with("--episodes", "3")
+    assert r.returncode == 0 and "2 runs to do, 0 already complete" in r.stdout, r
+    r = sweep_with("--episodes", "4")
+    assert r.returncode == 2 and not r.stdout, r
+    for seed in (1, 2):
+        assert (f"{sweep}/dqn/seed{seed}: stale: episodes is 3 in its config.json, 4 in this "
+                "sweep") in r.stderr, r.stderr
+    assert "--rerun-stale" in r.stderr, r.stderr
+    r = sweep_with("--episodes", "3", "--set", "scenario.hv_inflow=0.2")
+    assert r.returncode == 2 and "scenario.hv_inflow is 0.3 in its config.json, 0.2" in r.stderr, r
+    assert [len(open(os.path.join(sweep, "dqn", f"seed{s}", "args.txt")).readlines())
+            for s in (1, 2)] == [1, 1]  # nothing ran
+    # A moved sweep: config.json's work_dir names the old place, which does not count.
+    moved = sweep + "-moved"
+    os.rename(sweep, moved)
+    r = run([sys.executable, script, "--out", moved, "--algos", "dqn", "--seeds", "1", "2",
+             "--grl-train", fake, "--", "--episodes", "3"])
+    assert r.returncode == 0 and "0 runs to do, 2 already complete" in r.stdout, r
+    os.rename(moved, sweep)
+
+    # An interrupted run: a resume takes --episodes from the command line, so a raised count
+    # is no difference; another --set is.
+    seed3 = os.path.join(sweep, "dqn", "seed3")
+    left_behind(fake, seed3, "checkpoint.grl", ["--algo", "dqn", "--seed", "3", "--episodes", "3"])
+    r = run([sys.executable, script, "--out", sweep, "--algos", "dqn", "--seeds", "3",
+             "--grl-train", fake, "--dry-run", "--", "--episodes", "4", "--set", "gamma=0.5"])
+    assert r.returncode == 2 and f"{seed3}: stale: its config.json lacks gamma, which is 0.5" \
+        in r.stderr, r
+    r = run([sys.executable, script, "--out", sweep, "--algos", "dqn", "--seeds", "3",
+             "--grl-train", fake, "--", "--episodes", "4"])
+    assert r.returncode == 0 and "1 runs to do" in r.stdout, r
+    assert "--resume" in recorded_args(sweep, "dqn", 3), recorded_args(sweep, "dqn", 3)
+
+    # --rerun-stale: the stale runs start afresh (--force), the others are kept.
+    r = sweep_with("--episodes", "4", flags=["--rerun-stale"])
+    assert r.returncode == 0 and "2 runs to do, 0 already complete" in r.stdout, r
+    assert f"{sweep}/dqn/seed1: stale (episodes is 3" in r.stdout, r.stdout
+    for seed in (1, 2):
+        with open(os.path.join(sweep, "dqn", f"seed{seed}", "args.txt")) as f:
+            lines = f.read().splitlines()
+        assert len(lines) == 2 and "--force" in lines[1].split() and \
+            lines[1].endswith("--episodes 4"), lines
+    r = sweep_with("--episodes", "4")
+    assert r.returncode == 0 and "0 runs to do, 2 already complete" in r.stdout, r
+    # grl-train's refusal of the command line stops the sweep before anything runs.
+    bad = os.path.join(os.path.dirname(sweep), "refusing-grl-train")
+    with open(bad, "w") as f:
+        f.write("#!/bin/sh\necho 'grl-train: --set bogus=1: no such key' >&2\nexit 2\n")
+    os.chmod(bad, 0o755)
+    r = run([sys.executable, script, "--out", sweep, "--algos", "dqn", "--seeds", "1",
+             "--grl-train", bad])
+    assert r.returncode == 2 and "--print-config failed (exit 2): grl-train: --set bogus=1" \
+        in r.stderr, r
+
+
+def wait_for(path, p):
+    deadline = time.monotonic() + 30
+    while not os.path.exists(path):
+        assert p.poll() is None and time.monotonic() < deadline, p.communicate()
+        time.sleep(0.02)
+    with open(path) as f:
+        return int(f.read())
+
+
+def alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
+def check_lock_and_signal(script, fake, sweep, sig, to_stand_in):
+    """While a sweep runs a run, a second sweep over it leaves it alone; `sig` to the sweep
+    (and to the stand-in too when `to_stand_in`, as Ctrl-C sends it) reaches the stand-in as
+    the other one of SIGINT and SIGTERM; the sweep waits for its checkpoint, starts nothing
+    more and exits 128 + sig; no grl-train outlives it; the same command then resumes."""
+    cmd = [sys.executable, script, "--out", sweep, "--algos", "dqn", "rule", "--seeds", "1",
+           "--jobs", "1", "--grl-train", fake]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         env=dict(os.environ, FAKE_WAIT="1"))
+    stand_in = None
+    try:
+        stand_in = wait_for(os.path.join(sweep, "dqn", "seed1", "training"), p)
+        second = run(cmd + ["--algos", "dqn"])  # the same run, from a second sweep
+        assert second.returncode == 1, second
+        assert "dqn seed 1: left to another sweep" in second.stderr, second
+        assert f"{sweep}/dqn/seed1.lock" in second.stderr, second
+        assert len(open(os.path.join(sweep, "dqn", "seed1", "args.txt")).readlines()) == 1
+        if to_stand_in:
+            os.kill(stand_in, sig)
+        os.kill(p.pid, sig)
+        stdout, stderr = p.communicate(timeout=30)
+        assert not alive(stand_in), "grl-train outlived the sweep"
+    finally:
+        if p.poll() is None:
+            p.kill()
+        if stand_in and alive(stand_in):
+            os.kill(stand_in, signal.SIGKILL)
+    assert p.returncode == 128 + sig, (p.returncode, stdout, stderr)
+    out = os.path.join(sweep, "dqn", "seed1")
+    with open(os.path.join(out, "signals.json")) as f:
+        got = json.load(f)
+    forwarded = signal.SIGTERM if sig == signal.SIGINT else signal.SIGINT
+    assert sorted(got) == sorted([forwarded] + ([sig] if to_stand_in else [])), got
+    assert os.path.exists(os.path.join(out, "checkpoint.grl"))
+    name = signal.Signals(sig).name
+    assert f"sweep: stopped by {name}: 1 runs stopped, 1 not started" in stderr, stderr
+    assert not os.path.exists(os.path.join(sweep, "rule")), "a run started after the signal"
+    r = run(cmd)
+    assert r.returncode == 0 and "2 runs to do" in r.stdout, r
+    with open(os.path.join(out, "args.txt")) as f:
+        assert "--resume" in f.read().splitlines()[-1].split(), out
 
 
 def check_bad_arguments(script, fake, sweep):
@@ -221,6 +426,10 @@ def main():
         check_default_grid(script, fake, os.path.join(tmp, "default"))
         check_ablation_preset_and_resume(script, fake, os.path.join(tmp, "ablation"))
         check_grid_axes(script, fake, os.path.join(tmp, "grid"))
+        check_stale(script, fake, os.path.join(tmp, "stale"))
+        check_lock_and_signal(script, fake, os.path.join(tmp, "term"), signal.SIGTERM, False)
+        check_lock_and_signal(script, fake, os.path.join(tmp, "hup"), signal.SIGHUP, False)
+        check_lock_and_signal(script, fake, os.path.join(tmp, "ctrl-c"), signal.SIGINT, True)
         check_bad_arguments(script, fake, os.path.join(tmp, "bad"))
     print("sweep test: ok")
 
