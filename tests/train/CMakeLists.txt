@@ -25,6 +25,12 @@ add_test(NAME train:slurm_sweep_script
           ${PROJECT_SOURCE_DIR}/scripts/slurm-sweep.sh)
 set_tests_properties(train:slurm_sweep_script PROPERTIES LABELS train)
 
+# scripts/install-deps --help and a bad argument, with stand-ins for apt-get and dpkg-query.
+add_test(NAME train:install_deps_help
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_install_deps.py
+          ${PROJECT_SOURCE_DIR}/scripts/install-deps)
+set_tests_properties(train:install_deps_help PROPERTIES LABELS train)
+
 # The program itself (built only with SUMO, CLI11 and nlohmann-json; see apps/).
 if(TARGET grl-train)
   find_program(GRL_XVFB_RUN xvfb-run)
