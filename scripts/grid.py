@@ -172,7 +172,14 @@ def linestyle(entry):
     return "-." if parse(entry)[1] else "-"
 
 
+USAGE = "usage: grid.py [--all | --args ENTRY | --command ENTRY SEED OUT [EXTRA]]"
+
+
 def main(argv):
+    if argv in (["-h"], ["--help"]):
+        print(USAGE)
+        print(__doc__.split("\n\n", 2)[1])  # the commands' paragraph
+        return 0
     if not argv:
         print("\n".join(DEFAULT))
         return 0
@@ -202,8 +209,7 @@ def main(argv):
             return 2
         print(shlex.join(run_args(entry, int(seed), out, extra)))
         return 0
-    print("usage: grid.py [--all | --args ENTRY | --command ENTRY SEED OUT [EXTRA]]",
-          file=sys.stderr)
+    print(USAGE, file=sys.stderr)
     print(f"grid: unexpected arguments: {' '.join(argv)}", file=sys.stderr)
     return 2
 

@@ -69,7 +69,8 @@
 # 1G twice the largest RSS. More entries in ALGOS or longer runs in EXTRA: raise --time.
 #
 # Exit status: 0 every run complete (or stopped by --stop-after with a checkpoint); 1 a run
-# failed or was left to another task; 2 a bad setup, nothing run; 128 + N stopped by signal N.
+# failed or was left to another task; 2 a bad setup or an argument (it takes none but
+# -h/--help), nothing run; 128 + N stopped by signal N.
 #
 #SBATCH --job-name=grl-sweep
 #SBATCH --array=1-3
@@ -85,6 +86,17 @@ fail() {
   echo "$me: $*" >&2
   exit 2
 }
+
+# The settings are environment variables; -h/--help prints this file's header.
+if [ $# -gt 0 ]; then
+  case $1 in
+    -h | --help)
+      sed -n '2,/^#SBATCH/{/^#SBATCH/d;s/^# \{0,1\}//;p;}' "$0" || true  # | head: SIGPIPE
+      exit 0
+      ;;
+    *) fail "unexpected argument '$1': the settings are environment variables (see --help)" ;;
+  esac
+fi
 
 [ -n "${SLURM_ARRAY_TASK_ID:-}" ] ||
   fail "SLURM_ARRAY_TASK_ID is not set: submit with sbatch --array (the task id is the seed)"

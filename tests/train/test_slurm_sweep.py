@@ -9,7 +9,8 @@ resumed run leaves --config/--preset/--algo/--seed/--set out of EXTRA, a fresh o
 them; quoted EXTRA values arrive as one argument; where grl-train is looked for (GRL_TRAIN,
 PATH, build/default under the submit directory) and that a missing one stops the task with
 exit 2 and one message before any run directory exists; bad setups (no task id, an unknown
-entry, unbalanced quotes in EXTRA, no grid.py, --export=NONE) exit 2 likewise; log.txt holds
+entry, unbalanced quotes in EXTRA, no grid.py, --export=NONE, an argument) exit 2 likewise,
+-h/--help prints the header; log.txt holds
 only the latest attempt and a failure line names grl-train's exit code; a run directory
 locked by another task is left alone; a SIGTERM or SIGUSR1 to the batch shell reaches the
 stand-in as one SIGINT (a SIGINT as one SIGTERM), also when the stand-in had a signal of its
@@ -88,8 +89,8 @@ class Task:
         self.env = dict(clean, SLURM_ARRAY_TASK_ID=str(seed), SLURM_SUBMIT_DIR=self.repo,
                         SWEEP=sweep, GRL_TRAIN=fake, PATH=SYSTEM_PATH)
 
-    def run(self, **env):
-        return subprocess.run(["bash", self.script], env=self.environment(env),
+    def run(self, *args, **env):
+        return subprocess.run(["bash", self.script, *args], env=self.environment(env),
                               capture_output=True, text=True, timeout=120)
 
     def start(self, **env):
@@ -199,6 +200,14 @@ def check_bad_setup(task):
         r = task.run(**env)
         assert r.returncode == 2 and named in r.stderr and not r.stdout, (env, r)
         assert not os.path.exists(task.sweep), env
+    r = task.run("--bogus")
+    assert r.returncode == 2 and "'--bogus'" in r.stderr and not r.stdout, r
+    assert not os.path.exists(task.sweep)
+    for flag in ("-h", "--help"):  # the header, whatever the environment
+        r = task.run(flag, SLURM_ARRAY_TASK_ID=None)
+        assert r.returncode == 0 and r.stdout.startswith("The sweep grid on a Slurm cluster"), r
+        assert "Exit status:" in r.stdout and "#SBATCH" not in r.stdout and not r.stderr, r
+    assert not os.path.exists(task.sweep)
     # Settings named on the command line (--export=ALL,... or --export=VAR=...) are fine.
     r = task.run(SLURM_EXPORT_ENV="ALL,ALGOS=rule", ALGOS="rule")
     assert r.returncode == 0, r

@@ -141,6 +141,10 @@ def check_grid_cli(grid_py):
     for bad in (["--args", "rule_self_loops"], ["--args", "bogus"]):
         r = run([sys.executable, grid_py, *bad])
         assert r.returncode == 2 and bad[1] in r.stderr and not r.stdout, (bad, r)
+    for flag in ("-h", "--help"):
+        r = run([sys.executable, grid_py, flag])
+        assert r.returncode == 0 and r.stdout.startswith("usage: grid.py") and \
+            "--command ENTRY SEED OUT [EXTRA]\n" in r.stdout and not r.stderr, r
     r = run([sys.executable, grid_py, "--bogus"])
     assert r.returncode == 2 and "--bogus" in r.stderr, r
     for bad, named in ((["bogus", "1", "out"], "bogus"), (["dqn", "x", "out"], "x"),
