@@ -45,6 +45,8 @@ the layers; example.features, example.adjacency, example.mask, example.q are the
 import argparse
 import json
 import sys
+import zipfile
+import zlib
 
 import numpy as np
 import torch
@@ -218,7 +220,9 @@ def read_npz(path):
     try:
         with np.load(path, allow_pickle=False) as z:
             arrays = {name: z[name] for name in z.files}
-    except (OSError, ValueError) as e:
+    # What a truncated or damaged archive raises: EOFError for an empty file, BadZipFile for a
+    # lost directory or a bad CRC, NotImplementedError and zlib.error for a damaged method.
+    except (OSError, ValueError, EOFError, NotImplementedError, zipfile.BadZipFile, zlib.error) as e:
         raise BadFile(f"{path}: not a readable .npz ({e})") from e
     if "meta.json" not in arrays:
         raise BadFile(f"{path}: no meta.json array (not written by grl-train --export)")

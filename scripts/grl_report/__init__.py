@@ -11,4 +11,5 @@ scripts/grid.py importable.
   episode          one episode's tracks, lane changes, vehicle ends and action bins
   episode_figures  plot-episode's space-time diagram and action plot
   plotting         matplotlib on the file-only back end, imported only to draw (both scripts)
+  errors           the one-line message of a file that cannot be read or written (both)
 """

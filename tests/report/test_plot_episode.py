@@ -12,7 +12,8 @@ after it has left (both unmatched), lanes given as indices, lane ids and a junct
 its clock on the FCD's or one step ahead (as grl-train writes it). The --summary counts are compared with the ones known
 from the construction, both PNGs are checked (non-empty, PNG signature), and so are the run
 folder layout (episode-<k>/, --episode, --out), SUMO's collision output (a collision reported on
-two steps is one) and the errors (exit 2, naming the file and line). Everything happens in a
+two steps is one), the errors (exit 2, naming the file and line) and an --out that cannot be
+written (exit 1, one line naming it). Everything happens in a
 fresh directory under WORK_DIR (default TMPDIR), removed at the end.
 """
 
@@ -21,7 +22,7 @@ import json
 import os
 import subprocess
 
-from fresh_dir import run_checks
+from fresh_dir import run_checks, unwritable_places
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 SPEED, DT, END = 10.0, 1.0, 60  # m/s, s, the last timestep
@@ -283,5 +284,16 @@ def check_errors(script, tmp):
     expect_error(script, "one episode's folder", f, "--episode", "1")
 
 
+def check_unwritable_out(script, tmp):
+    """An --out that cannot be made or written: one line naming it, exit 1, no traceback."""
+    folder = os.path.join(tmp, "writable-episode")
+    write_episode(folder)
+    for place in unwritable_places(os.path.join(tmp, "unwritable")):
+        r = run(script, folder, "--out", os.path.join(place, "plot"))
+        assert r.returncode == 1 and not r.stdout, (place, r)
+        assert r.stderr.startswith(f"plot-episode: {place}") and len(r.stderr.splitlines()) == 1, r
+
+
 if __name__ == "__main__":
-    run_checks("plot-episode-", [check_episode_folder, check_run_folder, check_errors], "plot-episode test: ok")
+    run_checks("plot-episode-", [check_episode_folder, check_run_folder, check_errors,
+                                 check_unwritable_out], "plot-episode test: ok")

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """scripts/report where it must warn or refuse: runs that disagree on preset and test_mode,
-configs that contradict their directory, a sweep without always_right; bad arguments exit 2.
+configs that contradict their directory, a sweep without always_right; bad arguments exit 2;
+an --out that cannot be written exits 1 with one line naming it.
 
     test_report_warnings.py SCRIPTS/report [WORK_DIR]
 
@@ -11,7 +12,7 @@ import json
 import os
 import random
 
-from fresh_dir import run_checks
+from fresh_dir import run_checks, unwritable_places
 from synthetic_sweep import make_run, run_report
 
 
@@ -77,6 +78,11 @@ def check_bad_arguments(script, tmp):
     # A sweep that exists (check_disagreeing_sweep's): the bad reference is what fails.
     r = run_report(script, os.path.join(tmp, "mixed"), "--reference", empty)
     assert r.returncode == 2 and f"--reference {empty}" in r.stderr, r
+    # An --out that cannot be made or written: one line naming it, exit 1, no traceback.
+    for place in unwritable_places(os.path.join(tmp, "unwritable")):
+        r = run_report(script, os.path.join(tmp, "mixed"), "--reference", "none", "--out", place)
+        assert r.returncode == 1 and not r.stdout, (place, r)
+        assert r.stderr.startswith(f"report: {place}") and len(r.stderr.splitlines()) == 1, r
 
 
 if __name__ == "__main__":

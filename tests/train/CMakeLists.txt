@@ -31,6 +31,18 @@ add_test(NAME train:install_deps_help
           ${PROJECT_SOURCE_DIR}/scripts/install-deps)
 set_tests_properties(train:install_deps_help PROPERTIES LABELS train)
 
+# scripts/load_npz_torch.py on truncated and damaged archives (made with NumPy, no grl-train).
+execute_process(COMMAND /usr/bin/python3 -c "import numpy, torch"
+  RESULT_VARIABLE _grl_no_torch OUTPUT_QUIET ERROR_QUIET)
+if(_grl_no_torch EQUAL 0)
+  add_test(NAME train:load_npz_bad_file
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_load_npz_bad_file.py
+            ${PROJECT_SOURCE_DIR}/scripts/load_npz_torch.py)
+  set_tests_properties(train:load_npz_bad_file PROPERTIES LABELS train)
+else()
+  grl_missing("train:load_npz_bad_file is not registered: /usr/bin/python3 lacks numpy or torch (Debian packages python3-numpy, python3-torch)")
+endif()
+
 # The program itself (built only with SUMO, CLI11 and nlohmann-json; see apps/).
 if(TARGET grl-train)
   find_program(GRL_XVFB_RUN xvfb-run)
@@ -57,9 +69,7 @@ if(TARGET grl-train)
     GRL_TEST_MARCH_NATIVE=$<BOOL:${GRL_NATIVE}>)
   # grl-train --export's .npz read back with NumPy and rebuilt in PyTorch by
   # scripts/load_npz_torch.py (/usr/bin/python3 with Debian's python3-numpy and python3-torch).
-  execute_process(COMMAND /usr/bin/python3 -c "import numpy, torch"
-    RESULT_VARIABLE _grl_no_torch OUTPUT_QUIET ERROR_QUIET)
-  if(_grl_no_torch EQUAL 0)
+  if(_grl_no_torch EQUAL 0)  # probed above
     foreach(_case round_trip bad_input)
       add_test(NAME train:npz_export_${_case}
         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_npz_export.py
