@@ -1,5 +1,5 @@
-"""The code behind scripts/report (one sweep) and scripts/plot-episode (one episode), a
-module a job. The scripts put their own directory on sys.path, which makes this package and
+"""The code behind scripts/report (one sweep, or a --grid sweep's combinations) and
+scripts/plot-episode (one episode), a module a job. The scripts put their own directory on sys.path, which makes this package and
 scripts/grid.py importable.
 
   bootstrap        the per-seed means and their bootstrap intervals
@@ -7,6 +7,8 @@ scripts/grid.py importable.
   reference        the TorchGRL reference logs and their numbers
   sweep_figures    report's curves and action-share bars
   sweep_markdown   report.md
+  grid_sweep       a --grid sweep: its combinations, their runs, the checks of their values
+  grid_markdown    report.md of a --grid sweep: the combinations side by side
   episode_input    plot-episode's input files: fcd.xml, actions.csv, collisions.xml
   episode          one episode's tracks, lane changes, vehicle ends and action bins
   episode_figures  plot-episode's space-time diagram and action plot

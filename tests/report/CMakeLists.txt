@@ -11,10 +11,14 @@ if(_grl_no_matplotlib EQUAL 0)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report_warnings.py
             ${PROJECT_SOURCE_DIR}/scripts/report)
   set_tests_properties(report:warnings PROPERTIES LABELS report)
+  add_test(NAME report:grid_sweep
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_grid_report.py
+            ${PROJECT_SOURCE_DIR}/scripts/report)
+  set_tests_properties(report:grid_sweep PROPERTIES LABELS report)
   add_test(NAME report:plot_episode
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_episode.py
             ${PROJECT_SOURCE_DIR}/scripts/plot-episode)
   set_tests_properties(report:plot_episode PROPERTIES LABELS report)
 else()
-  grl_missing("report:synthetic_sweep, report:warnings and report:plot_episode are not registered: /usr/bin/python3 lacks matplotlib or numpy (Debian packages python3-matplotlib, python3-numpy)")
+  grl_missing("report:synthetic_sweep, report:warnings, report:grid_sweep and report:plot_episode are not registered: /usr/bin/python3 lacks matplotlib or numpy (Debian packages python3-matplotlib, python3-numpy)")
 endif()
