@@ -418,7 +418,23 @@ def check_bad_arguments(script, fake, sweep):
                        (["--grid", "gamma=1", "--grid", "gamma=2"], "already a --grid axis")):
         r = run([sys.executable, script, "--out", sweep, "--grl-train", fake, *bad])
         assert r.returncode == 2 and named in r.stderr and not r.stdout, (bad, r)
-    assert not os.path.exists(sweep)  # nothing was started
+    assert not os.path.exists(sweep)  # nothing was started (made below)
+    # A run that cannot start (its directory cannot be made; grl-train cannot be run) fails
+    # with one line, the others go on.
+    blocker = sweep + "-file"
+    open(blocker, "w").close()
+    r = run([sys.executable, script, "--out", os.path.join(blocker, "sw"), "--algos", "rule",
+             "--seeds", "1", "--grl-train", fake])
+    assert r.returncode == 1 and "rule seed 1: FAILED to start: [Errno 20] Not a directory" \
+        in r.stdout and not r.stderr, r
+    r = run([sys.executable, script, "--out", sweep, "--algos", "rule", "dqn", "--seeds", "1",
+             "--grl-train", blocker])  # not executable
+    assert r.returncode == 1 and r.stdout.count("FAILED to start: [Errno 13]") == 2, r
+    # Nor can it print the configuration a finished run is compared with: exit 2.
+    left_behind(fake, os.path.join(sweep, "rule", "seed1"), "done", ["--algo", "rule", "--seed", "1"])
+    r = run([sys.executable, script, "--out", sweep, "--algos", "rule", "--seeds", "1",
+             "--grl-train", blocker])
+    assert r.returncode == 2 and f"cannot run {blocker}: Permission denied" in r.stderr, r
 
 
 def main():
