@@ -22,9 +22,28 @@ def number(text):
     return float(text) if text not in ("", None) else math.nan
 
 
+class BadRun(ValueError):
+    """A run file that is not what grl-train writes: the message names the file and line."""
+
+
 def read_rows(path):
     with open(path, newline="") as f:
-        return [{k: number(v) for k, v in row.items()} for row in csv.DictReader(f)]
+        reader = csv.DictReader(f)
+        rows = []
+        for row in reader:
+            try:
+                rows.append({k: number(v) for k, v in row.items()})
+            except (ValueError, TypeError) as e:  # TypeError: a row longer than the header
+                raise BadRun(f"{path} line {reader.line_num}: {e}") from None
+        return rows
+
+
+def read_json(path):
+    with open(path) as f:
+        try:
+            return json.load(f)
+        except ValueError as e:
+            raise BadRun(f"{path}: not valid JSON ({e})") from None
 
 
 def finite(values):
@@ -54,13 +73,14 @@ class Run:
         self.train = read_rows(os.path.join(directory, "train.csv"))
         test_path = os.path.join(directory, "test.csv")
         self.test = read_rows(test_path) if os.path.exists(test_path) else []
-        with open(os.path.join(directory, "config.json")) as f:
-            self.config = json.load(f)
+        self.config = read_json(os.path.join(directory, "config.json"))
+        if not isinstance(self.config, dict):
+            raise BadRun(f"{directory}/config.json: not a JSON object")
         self.num_av = DEFAULT_NUM_AV
         meta_path = os.path.join(directory, "meta.json")
         if os.path.exists(meta_path):
-            with open(meta_path) as f:
-                self.num_av = json.load(f).get("num_av", DEFAULT_NUM_AV) or DEFAULT_NUM_AV
+            meta = read_json(meta_path)
+            self.num_av = (meta.get("num_av") if isinstance(meta, dict) else None) or DEFAULT_NUM_AV
 
     def train_reward(self):
         """Training reward after the random phase; a baseline's over all its episodes."""

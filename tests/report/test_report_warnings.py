@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """scripts/report where it must warn or refuse: runs that disagree on preset and test_mode,
 configs that contradict their directory, a sweep without always_right; bad arguments exit 2;
-an --out that cannot be written exits 1 with one line naming it.
+an --out that cannot be written exits 1 with one line naming it; a run's config.json that is
+not a JSON object, a CSV cell that is no number and a row longer than its header exit 2 with
+one line naming the file (and line).
 
     test_report_warnings.py SCRIPTS/report [WORK_DIR]
 
@@ -78,11 +80,41 @@ def check_bad_arguments(script, tmp):
     # A sweep that exists (check_disagreeing_sweep's): the bad reference is what fails.
     r = run_report(script, os.path.join(tmp, "mixed"), "--reference", empty)
     assert r.returncode == 2 and f"--reference {empty}" in r.stderr, r
+    # A run file grl-train would not write: one line naming the file (and line), exit 2.
+    for name, damage in (("bad-config", lambda run: write(run, "config.json", '{"algo": "dq')),
+                         ("list-config", lambda run: write(run, "config.json", "[1]")),
+                         ("bad-cell", lambda run: replace_cell(run, "train.csv", "abc")),
+                         ("long-row", lambda run: replace_cell(run, "test.csv", "1,2"))):
+        run = os.path.join(tmp, name, "dqn", "seed1")
+        make_run(run, random.Random(5), "dqn", 1, 20)
+        what = damage(run)
+        r = run_report(script, os.path.join(tmp, name), "--reference", "none")
+        assert r.returncode == 2 and r.stderr.startswith(f"report: {what}") and \
+            len(r.stderr.splitlines()) == 1, (name, r)
     # An --out that cannot be made or written: one line naming it, exit 1, no traceback.
     for place in unwritable_places(os.path.join(tmp, "unwritable")):
         r = run_report(script, os.path.join(tmp, "mixed"), "--reference", "none", "--out", place)
         assert r.returncode == 1 and not r.stdout, (place, r)
         assert r.stderr.startswith(f"report: {place}") and len(r.stderr.splitlines()) == 1, r
+
+
+def write(run, name, text):
+    with open(os.path.join(run, name), "w") as f:
+        f.write(text)
+    return os.path.join(run, name) + ": not "
+
+
+def replace_cell(run, name, text):
+    """The reward cell of the first row becomes `text`; returns `path line 2`."""
+    path = os.path.join(run, name)
+    with open(path) as f:
+        lines = f.read().splitlines()
+    cells = lines[1].split(",")
+    cells[1] = text
+    lines[1] = ",".join(cells)
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return f"{path} line 2: "
 
 
 if __name__ == "__main__":
