@@ -12,8 +12,10 @@ rejected with exit 2 and a message naming them; --grid's cross product, one swee
 per combination with its --set values; stale runs (config.json differs from the sweep's
 --print-config, run-local keys aside) refused with the key named, or rerun with
 --rerun-stale; a second sweep leaving a locked run alone; SIGTERM, SIGHUP and Ctrl-C reaching
-the stand-in as one checkpointing signal, waited for, no orphan. Everything happens in a fresh directory under
-WORK_DIR, removed at the end. (scripts/slurm-sweep.sh: test_slurm_sweep.py.)
+the stand-in as one checkpointing signal, waited for, no orphan; Ctrl-C during the
+comparison stopping the sweep as a signal, not as a refusal; a run that cannot start failing
+alone. Everything happens in a fresh directory under WORK_DIR, removed at the end.
+(scripts/slurm-sweep.sh: test_slurm_sweep.py.)
 """
 
 import json
@@ -68,6 +70,10 @@ for k in ("episodes", "test_episodes"):
     if getattr(a, k) is not None:
         c[k] = getattr(a, k)
 if a.print_config:
+    if os.environ.get("FAKE_PRINT_WAIT"):  # a slow --print-config, ended by Ctrl-C
+        with open(os.environ["FAKE_PRINT_WAIT"], "w") as f:
+            f.write(str(os.getpid()))
+        time.sleep(60)
     print(json.dumps(c, indent=2))
     sys.exit(0)
 with open(os.path.join(a.out, "args.txt"), "a") as f:
@@ -403,6 +409,29 @@ def check_lock_and_signal(script, fake, sweep, sig, to_stand_in):
         assert "--resume" in f.read().splitlines()[-1].split(), out
 
 
+def check_signal_while_planning(script, fake, sweep):
+    """Ctrl-C while the sweep compares a finished run's configuration: the --print-config
+    grl-train dies of it too, and the sweep stops as after any signal, not as a refusal."""
+    left_behind(fake, os.path.join(sweep, "dqn", "seed1"), "done", ["--algo", "dqn", "--seed", "1"])
+    marker = os.path.join(os.path.dirname(sweep), "printing")
+    p = subprocess.Popen([sys.executable, script, "--out", sweep, "--algos", "dqn", "rule",
+                          "--seeds", "1", "--grl-train", fake], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True,
+                         env=dict(os.environ, FAKE_PRINT_WAIT=marker))
+    printing = None
+    try:
+        printing = wait_for(marker, p)
+        os.kill(printing, signal.SIGINT)
+        os.kill(p.pid, signal.SIGINT)
+        stdout, stderr = p.communicate(timeout=30)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert p.returncode == 130 and "stopped by SIGINT: 0 runs stopped" in stderr, (stdout, stderr)
+    assert "stale" not in stderr and "--print-config failed" not in stderr, stderr
+    assert not os.path.exists(os.path.join(sweep, "rule")), "a run started after the signal"
+
+
 def check_bad_arguments(script, fake, sweep):
     for bad, named in ((["--algos", "bogus"], "bogus"),
                        (["--algos", "rule_self_loops"], "rule_self_loops"),
@@ -450,6 +479,7 @@ def main():
         check_lock_and_signal(script, fake, os.path.join(tmp, "term"), signal.SIGTERM, False)
         check_lock_and_signal(script, fake, os.path.join(tmp, "hup"), signal.SIGHUP, False)
         check_lock_and_signal(script, fake, os.path.join(tmp, "ctrl-c"), signal.SIGINT, True)
+        check_signal_while_planning(script, fake, os.path.join(tmp, "planning"))
         check_bad_arguments(script, fake, os.path.join(tmp, "bad"))
     print("sweep test: ok")
 
