@@ -71,8 +71,9 @@ for k in ("episodes", "test_episodes"):
         c[k] = getattr(a, k)
 if a.print_config:
     if os.environ.get("FAKE_PRINT_WAIT"):  # a slow --print-config, ended by Ctrl-C
-        with open(os.environ["FAKE_PRINT_WAIT"], "w") as f:
+        with open(os.environ["FAKE_PRINT_WAIT"] + ".tmp", "w") as f:
             f.write(str(os.getpid()))
+        os.rename(os.environ["FAKE_PRINT_WAIT"] + ".tmp", os.environ["FAKE_PRINT_WAIT"])
         time.sleep(60)
     print(json.dumps(c, indent=2))
     sys.exit(0)
