@@ -1,6 +1,6 @@
 """The code behind scripts/report (one sweep, or a --grid sweep's combinations) and
-scripts/plot-episode (one episode), a module a job. The scripts put their own directory on sys.path, which makes this package and
-scripts/grid.py importable.
+scripts/plot-episode (one episode), a module a job. The scripts put their own directory on
+sys.path, which makes this package and scripts/grid.py importable.
 
   bootstrap        the per-seed means and their bootstrap intervals
   sweep            a sweep's runs: reading them, their metrics, the checks of their configs
