@@ -39,8 +39,10 @@
 # (grl-train refuses them with --resume: the run keeps its config.json); any other run starts
 # afresh with all of EXTRA. Resubmitting the same array therefore completes an interrupted
 # sweep; then: scripts/report "$SWEEP". A run directory is locked while a task runs it
-# (flock on SWEEP/<entry>/seed<N>/.lock, which works on local disks and NFSv4); a second task
-# on the same directory, e.g. from a second submission, leaves it to the first and says so.
+# (flock on SWEEP/<entry>/seed<N>.lock, beside the run directory, which works on local disks
+# and NFSv4; scripts/sweep takes the same lock, so the two never run one run twice at once); a
+# second task on the same directory, e.g. from a second submission, leaves it to the first
+# and says so.
 # log.txt holds the latest attempt (its command line first); the attempt before it is kept as
 # log.previous.txt.
 #
@@ -67,7 +69,8 @@
 # 1G twice the largest RSS. More entries in ALGOS or longer runs in EXTRA: raise --time.
 #
 # Exit status: 0 every run complete (or stopped by --stop-after with a checkpoint); 1 a run
-# failed or was left to another task; 2 a bad setup, nothing run; 128 + N stopped by signal N.
+# failed or was left to another task; 2 a bad setup or an argument (it takes none but
+# -h/--help), nothing run; 128 + N stopped by signal N.
 #
 #SBATCH --job-name=grl-sweep
 #SBATCH --array=1-3
@@ -83,6 +86,17 @@ fail() {
   echo "$me: $*" >&2
   exit 2
 }
+
+# The settings are environment variables; -h/--help prints this file's header.
+if [ $# -gt 0 ]; then
+  case $1 in
+    -h | --help)
+      sed -n '2,/^#SBATCH/{/^#SBATCH/d;s/^# \{0,1\}//;p;}' "$0" || true  # | head: SIGPIPE
+      exit 0
+      ;;
+    *) fail "unexpected argument '$1': the settings are environment variables (see --help)" ;;
+  esac
+fi
 
 [ -n "${SLURM_ARRAY_TASK_ID:-}" ] ||
   fail "SLURM_ARRAY_TASK_ID is not set: submit with sbatch --array (the task id is the seed)"
@@ -148,9 +162,9 @@ for algo in "${algos[@]}"; do
     continue
   fi
   mkdir -p "$out"
-  exec {lock}>"$out/.lock"
+  exec {lock}>"$out.lock"  # beside the run directory: no file of grl-train's --out
   if ! flock -n "$lock"; then
-    echo "$me: $algo seed $seed: $out is being run by another task (its lock $out/.lock is" \
+    echo "$me: $algo seed $seed: $out is being run by another task (its lock $out.lock is" \
       "held); left to it" >&2
     exec {lock}>&-
     status=1
