@@ -44,6 +44,11 @@ struct SplitEnv : Env {
   grl::StepResult last_;
 };
 
+/// Acts like AlwaysRight and cannot learn: it has no observe at all.
+struct ActOnly {
+  Env::actions_type act(const Env::observation_type& s, bool explore) { return AlwaysRight{}.act(s, explore); }
+};
+
 struct Recorder {
   std::vector<std::string> stages;
   void after_reset(const Env::observation_type&) { stages.push_back("reset"); }
@@ -55,6 +60,7 @@ struct Recorder {
 }  // namespace
 
 static_assert(grl::Policy<SmallD3QN, Env> && grl::Policy<AlwaysRight, Env>);
+static_assert(grl::ActingPolicy<ActOnly, Env> && !grl::Policy<ActOnly, Env>);
 static_assert(!grl::Policy<int, Env>);
 static_assert(grl::AgentRewardPolicy<SmallDQN, SplitEnv> && !grl::AgentRewardPolicy<AlwaysRight, SplitEnv>);
 static_assert(!grl::AgentRewardEnvironment<Env> && grl::AgentRewardEnvironment<SplitEnv>);
@@ -138,4 +144,38 @@ TEST_CASE("asking for per-agent rewards where there are none is an error before 
   CHECK_THROWS_WITH_AS(grl::run_episode(rule, env, 1, true, grl::RewardSignal::per_agent),
                        doctest::Contains("agent_rewards()"), std::invalid_argument);
   CHECK(rule.observed == 0);
+}
+
+TEST_CASE("greedy_episode needs only act and runs the greedy episode run_episode runs") {
+  Env env;
+  ActOnly act_only;
+  Recorder hook;
+  const grl::EpisodeSummary g = grl::greedy_episode(act_only, env, 5, hook);
+  AlwaysRight rule;
+  const grl::EpisodeSummary r = grl::run_episode(rule, env, 5, false);
+  CHECK(g.steps == r.steps);
+  CHECK(g.total_reward == r.total_reward);
+  CHECK(g.done == r.done);
+  CHECK(hook.stages.size() == 1 + 2 * static_cast<std::size_t>(g.steps));  // no observe stage
+}
+
+TEST_CASE("an agent's greedy episode acts without exploring and learns nothing") {
+  const grl::AgentParameters p = fast_parameters(9);
+  SmallDQN agent(p), same(p);
+  Env e1, e2;
+  const auto a = grl::greedy_episode(agent, e1, 4);
+  const auto b = grl::run_episode(same, e2, 4, false);
+  CHECK(a.total_reward == b.total_reward);
+  CHECK(agent.steps() == 0);  // observe counts steps: none observed
+  const auto w = agent.network().parameters(), w0 = same.network().parameters();
+  CHECK(std::equal(w.begin(), w.end(), w0.begin()));
+  // learning_episode is run_episode(learn = true): the same updates, the same weights.
+  SmallDQN learner(p), runner(p);
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    grl::learning_episode(learner, e1, seed);
+    grl::run_episode(runner, e2, seed, true);
+  }
+  REQUIRE(learner.updates() > 0);
+  const auto l = learner.network().parameters(), r = runner.network().parameters();
+  CHECK(std::equal(l.begin(), l.end(), r.begin()));
 }

@@ -64,7 +64,8 @@ if(TARGET grl-train)
   # training unit holds its own eight agents and no other's (nm -C on the objects).
   add_test(NAME train:apps_eval_units_compile_no_update
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_unit_symbols.py
-            $<TARGET_OBJECTS:grl-train> $<TARGET_OBJECTS:grl-probe>)
+            $<TARGET_OBJECTS:grl-train> $<TARGET_OBJECTS:grl-probe>
+    COMMAND_EXPAND_LISTS)
   set_tests_properties(train:apps_eval_units_compile_no_update PROPERTIES LABELS train)
   if(GRL_XVFB_RUN)
     target_compile_definitions(train_gui PRIVATE GRL_XVFB_RUN="${GRL_XVFB_RUN}")
