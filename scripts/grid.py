@@ -11,6 +11,8 @@ this one list, so a new agent, baseline or ablation is added here and nowhere el
                                          on one line: a resume when OUT holds a checkpoint,
                                          else a fresh run; EXTRA: more options, one string in
                                          shell syntax (quotes allowed)
+    python3 scripts/grid.py --fresh ENTRY SEED OUT [EXTRA]
+                                         the same for a fresh run (--force), checkpoint or not
 
 A grid entry is also the name of its run directory (SWEEP/<entry>/seed<N>/). It is either an
 algorithm name (`--algo NAME`) or `<agent>_<variant>` for an ablation of an agent, e.g.
@@ -172,7 +174,8 @@ def linestyle(entry):
     return "-." if parse(entry)[1] else "-"
 
 
-USAGE = "usage: grid.py [--all | --args ENTRY | --command ENTRY SEED OUT [EXTRA]]"
+USAGE = ("usage: grid.py [--all | --args ENTRY | --command ENTRY SEED OUT [EXTRA]"
+         " | --fresh ENTRY SEED OUT [EXTRA]]")
 
 
 def main(argv):
@@ -193,21 +196,22 @@ def main(argv):
             print(f"grid: --args: {e}", file=sys.stderr)
             return 2
         return 0
-    if len(argv) in (4, 5) and argv[0] == "--command":
+    if len(argv) in (4, 5) and argv[0] in ("--command", "--fresh"):
         entry, seed, out = argv[1:4]
         try:
             parse(entry)
             if not (seed.isascii() and seed.isdigit()):
                 raise ValueError(f"seed '{seed}': expected a non-negative integer")
         except ValueError as e:  # UnknownEntry or a bad seed
-            print(f"grid: --command: {e}", file=sys.stderr)
+            print(f"grid: {argv[0]}: {e}", file=sys.stderr)
             return 2
         try:
             extra = shlex.split(argv[4]) if len(argv) == 5 else []
         except ValueError as e:  # unbalanced quotes
-            print(f"grid: --command: EXTRA {argv[4]!r}: {e}", file=sys.stderr)
+            print(f"grid: {argv[0]}: EXTRA {argv[4]!r}: {e}", file=sys.stderr)
             return 2
-        print(shlex.join(run_args(entry, int(seed), out, extra)))
+        how = fresh_args if argv[0] == "--fresh" else run_args
+        print(shlex.join(how(entry, int(seed), out, extra)))
         return 0
     print(USAGE, file=sys.stderr)
     print(f"grid: unexpected arguments: {' '.join(argv)}", file=sys.stderr)

@@ -25,7 +25,9 @@
 #              build/default/apps/grl-train under the submit directory (scripts/sweep's
 #              order). A wrapper must `exec` grl-train, so that signals reach it.
 #   GRID       scripts/grid.py, default under $SLURM_SUBMIT_DIR (sbatch runs a copy of this
-#              script, so its own path does not lead back to the repository)
+#              script, so its own path does not lead back to the repository); run_config.py
+#              is taken from beside it
+#   RERUN_STALE  1: start stale runs (see below) afresh instead of refusing; default empty
 # sbatch --export=NONE hands the job none of these, and the defaults would start the whole
 # grid at full length unasked: the task refuses (exit 2). Submit with sbatch's default
 # --export=ALL, or name the settings: --export=ALL,SWEEP=... (sbatch splits --export at
@@ -34,17 +36,27 @@
 # Before the first run the task checks its setup and stops with one message and exit 2 when
 # grl-train, grid.py or python3 is missing, an entry is unknown or EXTRA does not parse.
 #
-# Runs: a run directory holding `done` is skipped; one with checkpoint.grl is resumed from it,
-# and then EXTRA loses --config, --preset, --algo, --seed and --set with their values
+# Runs: a run directory holding `done` is skipped; one with checkpoint.grl is resumed from
+# it, and then EXTRA loses --config, --preset, --algo, --seed and --set with their values
 # (grl-train refuses them with --resume: the run keeps its config.json); any other run starts
-# afresh with all of EXTRA. Resubmitting the same array therefore completes an interrupted
-# sweep; then: scripts/report "$SWEEP". A run directory is locked while a task runs it
-# (flock on SWEEP/<entry>/seed<N>.lock, beside the run directory, which works on local disks
-# and NFSv4; scripts/sweep takes the same lock, so the two never run one run twice at once); a
-# second task on the same directory, e.g. from a second submission, leaves it to the first
-# and says so.
+# afresh with all of EXTRA (so does a stale one, see below, with RERUN_STALE=1).
+# Resubmitting the same array therefore completes an interrupted sweep; then:
+# scripts/report "$SWEEP". A run directory is locked while a task runs it (flock on
+# SWEEP/<entry>/seed<N>.lock, beside the run directory, which works on local disks and NFSv4;
+# scripts/sweep takes the same lock, so the two never run one run twice at once); a second
+# task on the same directory, e.g. from a second submission, leaves it to the first and says
+# so.
 # log.txt holds the latest attempt (its command line first); the attempt before it is kept as
 # log.previous.txt.
+#
+# Stale runs: before the first run, the config.json of each finished or interrupted run of the
+# task is compared with the configuration the task asks for now (grl-train's --print-config of
+# the fresh run's command line; scripts/run_config.py, the rule scripts/sweep applies: the
+# run's own scenario.work_dir and scenario.netconvert aside, and for a resume the episode
+# counts EXTRA gives). A run whose config.json differs, or that has none, stops the task:
+# one line per such run names the first differing key and both values, exit 2, nothing run.
+# So a resubmission with another EXTRA does not pass finished runs of the old one off as
+# its own. RERUN_STALE=1 starts those runs afresh (--force) instead.
 #
 # Signals: grl-train finishes its episode, writes a checkpoint and exits on SIGTERM or SIGINT
 # (exit 128 + signal); a second signal of the same kind ends it at once. scancel and the time
@@ -69,8 +81,8 @@
 # 1G twice the largest RSS. More entries in ALGOS or longer runs in EXTRA: raise --time.
 #
 # Exit status: 0 every run complete (or stopped by --stop-after with a checkpoint); 1 a run
-# failed or was left to another task; 2 a bad setup or an argument (it takes none but
-# -h/--help), nothing run; 128 + N stopped by signal N.
+# failed or was left to another task; 2 a bad setup, an argument (it takes none but
+# -h/--help) or stale runs, nothing run; 128 + N stopped by signal N.
 #
 #SBATCH --job-name=grl-sweep
 #SBATCH --array=1-3
@@ -127,12 +139,36 @@ fi
 ALGOS=${ALGOS:-$(python3 "$GRID")} || fail "$GRID failed to list the grid"
 read -r -d '' -a algos <<<"$ALGOS" || true
 [ ${#algos[@]} -gt 0 ] || fail "ALGOS is empty"
+case ${RERUN_STALE:-} in
+  "" | 1) ;;
+  *) fail "RERUN_STALE=$RERUN_STALE: expected 1 (rerun stale runs afresh) or empty" ;;
+esac
+run_config=$(dirname -- "$GRID")/run_config.py
+[ -f "$run_config" ] || fail "$run_config not found (it belongs beside $GRID)"
 # Every entry, the seed and EXTRA are checked before the first run starts (grid.py names
-# what is wrong).
+# what is wrong), then every run left by an earlier task (run_config.py prints why it is
+# stale, nothing when it is not).
 for algo in "${algos[@]}"; do
   python3 "$GRID" --command "$algo" "$seed" "$SWEEP/$algo/seed$seed" "$EXTRA" >/dev/null ||
     exit 2
 done
+declare -A afresh=()  # entry -> 1: its stale run starts afresh (RERUN_STALE=1)
+stale=0
+for algo in "${algos[@]}"; do
+  out=$SWEEP/$algo/seed$seed
+  why=$(python3 "$run_config" "$exe" "$algo" "$seed" "$out" "$EXTRA") || exit 2
+  if [ -z "$why" ]; then
+    continue
+  elif [ "${RERUN_STALE:-}" = 1 ]; then
+    echo "$me: $out: stale ($why): started afresh (RERUN_STALE=1)"
+    afresh[$algo]=1
+  else
+    echo "$me: $out: stale: $why" >&2
+    stale=$((stale + 1))
+  fi
+done
+[ "$stale" -eq 0 ] || fail "$stale runs were made with another configuration;" \
+  "RERUN_STALE=1 starts them afresh, or set another SWEEP"
 
 # The first signal this shell got (TERM, INT or USR1), and the one grl-train was sent.
 caught="" forwarded="" child=""
@@ -157,7 +193,9 @@ status=0
 for algo in "${algos[@]}"; do
   [ -z "$caught" ] || break
   out=$SWEEP/$algo/seed$seed
-  if [ -e "$out/done" ]; then
+  how=--command
+  [ -z "${afresh[$algo]:-}" ] || how=--fresh
+  if [ "$how" = --command ] && [ -e "$out/done" ]; then
     echo "$me: $algo seed $seed: already complete"
     continue
   fi
@@ -170,12 +208,13 @@ for algo in "${algos[@]}"; do
     status=1
     continue
   fi
-  if [ -e "$out/done" ]; then  # completed by another task since the first look
+  # Completed by another task since the first look?
+  if [ "$how" = --command ] && [ -e "$out/done" ]; then
     echo "$me: $algo seed $seed: already complete"
     exec {lock}>&-
     continue
   fi
-  line=$(python3 "$GRID" --command "$algo" "$seed" "$out" "$EXTRA") || exit 2
+  line=$(python3 "$GRID" "$how" "$algo" "$seed" "$out" "$EXTRA") || exit 2
   [ -z "$caught" ] || break
   eval "args=($line)"  # shell-quoted by grid.py (shlex.join)
   cmd=("$exe" "${args[@]}")

@@ -9,8 +9,11 @@ resumed run leaves --config/--preset/--algo/--seed/--set out of EXTRA, a fresh o
 them; quoted EXTRA values arrive as one argument; where grl-train is looked for (GRL_TRAIN,
 PATH, build/default under the submit directory) and that a missing one stops the task with
 exit 2 and one message before any run directory exists; bad setups (no task id, an unknown
-entry, unbalanced quotes in EXTRA, no grid.py, --export=NONE, an argument) exit 2 likewise,
--h/--help prints the header; log.txt holds
+entry, unbalanced quotes in EXTRA, no grid.py or no run_config.py beside it, --export=NONE, a
+RERUN_STALE other than 1, an argument) exit 2 likewise, -h/--help prints the header; a finished
+or interrupted run whose config.json differs from the stand-in's --print-config of the fresh
+command line (run-local keys aside) stops the task before any run with one line naming the
+run, the key and both values (exit 2), RERUN_STALE=1 reruns it afresh; log.txt holds
 only the latest attempt and a failure line names grl-train's exit code; a run directory
 locked by another task is left alone; a SIGTERM or SIGUSR1 to the batch shell reaches the
 stand-in as one SIGINT (a SIGINT as one SIGTERM), also when the stand-in had a signal of its
@@ -32,15 +35,49 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..
 from stand_in import scratch  # noqa: E402  (tests/support/stand_in.py)
 
 FAKE = r"""#!/usr/bin/python3
-# Stand-in grl-train: records its arguments as a JSON line in OUT/args.jsonl, then behaves as
-# FAKE_MODE says: "" complete the run (done), "fail" exit 3, "stop" leave a checkpoint and
-# exit 0 (--stop-after), "loop" train until SIGTERM or SIGINT like grl-train (the first one
-# finishes the "episode", a second of the same kind would kill), then checkpoint.
+# Stand-in grl-train. Its configuration: a fresh run's from its options (the last --algo,
+# --preset, --seed; each --set KEY=VALUE a key of its own, the value a string), a resume's
+# from OUT/config.json; --episodes and --test-episodes given override either. --print-config
+# prints it and exits. A run records its arguments as a JSON line in OUT/args.jsonl, writes
+# OUT/config.json (a fresh run), then behaves as FAKE_MODE says: "" complete the run (done),
+# "fail" exit 3, "stop" leave a checkpoint and exit 0 (--stop-after), "loop" train until
+# SIGTERM or SIGINT like grl-train (the first one finishes the "episode", a second of the
+# same kind would kill), then checkpoint.
 import json, os, signal, sys, time
 args = sys.argv[1:]
 out = args[args.index("--out") + 1]
+
+def given(option):  # every value of `option` in order, as `--option v` or `--option=v`
+    values = []
+    for i, a in enumerate(args):
+        if a == option and i + 1 < len(args):
+            values.append(args[i + 1])
+        elif a.startswith(option + "="):
+            values.append(a[len(option) + 1:])
+    return values
+
+def last(option, default):
+    return (given(option) or [default])[-1]
+
+if "--resume" in args:
+    with open(os.path.join(out, "config.json")) as f:
+        config = json.load(f)
+else:
+    config = {"algo": last("--algo", "d3qn"), "preset": last("--preset", "paper"),
+              "seed": int(last("--seed", "1")), "episodes": 150, "test_episodes": 10,
+              "scenario": {"work_dir": os.path.join(out, "sumo")}}
+    config.update(assignment.split("=", 1) for assignment in given("--set"))
+for option in ("--episodes", "--test-episodes"):
+    if given(option):
+        config[option[2:].replace("-", "_")] = int(last(option, None))
+if "--print-config" in args:
+    print(json.dumps(config, indent=1))
+    sys.exit(0)
 with open(os.path.join(out, "args.jsonl"), "a") as f:
     f.write(json.dumps(args) + "\n")
+if "--resume" not in args:
+    with open(os.path.join(out, "config.json"), "w") as f:
+        json.dump(config, f)
 mode = os.environ.get("FAKE_MODE", "")
 if mode == "fail":
     print("stand-in: failing on purpose", file=sys.stderr)
@@ -73,7 +110,7 @@ DEFAULT_GRID = ["dqn", "double_dqn", "dueling_dqn", "d3qn",
 
 SYSTEM_PATH = "/usr/bin:/bin"
 
-SETTINGS = ("ALGOS", "EXTRA", "GRID", "SWEEP", "GRL_TRAIN", "FAKE_MODE")
+SETTINGS = ("ALGOS", "EXTRA", "GRID", "SWEEP", "GRL_TRAIN", "RERUN_STALE", "FAKE_MODE")
 
 
 class Task:
@@ -124,6 +161,15 @@ class Task:
         return ["--quiet", "--out", out, "--resume", os.path.join(out, "checkpoint.grl"),
                 *extra]
 
+    def leave(self, entry, marker, fresh_args):
+        """A run as an earlier task left it: config.json as the stand-in writes it for
+        `fresh_args`, and `marker` (done or checkpoint.grl)."""
+        touch(os.path.join(self.out(entry), marker))
+        r = subprocess.run([self.fake, *fresh_args, "--print-config"], capture_output=True,
+                           text=True, check=True)
+        with open(os.path.join(self.out(entry), "config.json"), "w") as f:
+            f.write(r.stdout)
+
 
 def touch(path):
     os.makedirs(os.path.dirname(path), exist_ok=True)
@@ -131,7 +177,7 @@ def touch(path):
 
 
 def check_default_grid(task):
-    touch(os.path.join(task.out("dqn"), "done"))  # complete already: skipped
+    task.leave("dqn", "done", task.fresh_args("dqn", ["--algo", "dqn"]))  # complete: skipped
     r = task.run()
     assert r.returncode == 0, r
     assert sorted(os.listdir(task.sweep)) == sorted(DEFAULT_GRID), os.listdir(task.sweep)
@@ -151,7 +197,7 @@ def check_extra_and_resume(task):
              " --set=agent.note='a b' --seed 9 --algo dqn --threads 1")
     kept = ["--set", "scenario.hv_inflow=0.2", "--config", "my config.json", "--preset",
             "tuned", "--set=agent.note=a b", "--seed", "9", "--algo", "dqn", "--threads", "1"]
-    touch(os.path.join(task.out("rule"), "checkpoint.grl"))
+    task.leave("rule", "checkpoint.grl", task.fresh_args("rule", ["--algo", "rule"], kept))
     r = task.run(ALGOS="d3qn rule", EXTRA=extra)
     assert r.returncode == 0, r
     assert task.recorded("d3qn") == [task.fresh_args("d3qn", ["--algo", "d3qn"], kept)]
@@ -190,13 +236,18 @@ def check_grl_train_lookup(task, tmp):
     assert r.returncode == 0 and f"rule seed 2: {bindir}/grl-train --quiet" in r.stdout, r
 
 
-def check_bad_setup(task):
+def check_bad_setup(task, tmp):
+    lone = os.path.join(tmp, "grid.py")  # without run_config.py beside it
+    os.makedirs(tmp)
+    shutil.copy(os.path.join(task.repo, "scripts", "grid.py"), lone)
     for env, named in ((dict(SLURM_ARRAY_TASK_ID=None), "SLURM_ARRAY_TASK_ID"),
                        (dict(SLURM_ARRAY_TASK_ID="x"), "seed 'x'"),
                        (dict(ALGOS="dqn bogus_entry"), "bogus_entry"),
                        (dict(EXTRA="--set 'a=b"), "--set 'a=b"),
                        (dict(SLURM_SUBMIT_DIR=os.path.dirname(task.sweep)), "grid.py not found"),
-                       (dict(SLURM_EXPORT_ENV="NONE"), "--export=NONE")):
+                       (dict(SLURM_EXPORT_ENV="NONE"), "--export=NONE"),
+                       (dict(RERUN_STALE="yes"), "RERUN_STALE=yes"),
+                       (dict(GRID=lone), "run_config.py not found")):
         r = task.run(**env)
         assert r.returncode == 2 and named in r.stderr and not r.stdout, (env, r)
         assert not os.path.exists(task.sweep), env
@@ -234,6 +285,66 @@ def check_logs_and_failures(task):
     r = task.run(ALGOS="random")
     assert r.returncode == 0, r
     assert task.recorded("random")[-1] == task.resume_args("random"), task.recorded("random")
+
+
+def check_stale(task, tmp):
+    """A finished or interrupted run is taken only when its config.json is the one the task
+    asks for now (run-local keys aside): else the task refuses before running anything, one
+    line per stale run naming the key and both values, or reruns it afresh with
+    RERUN_STALE=1."""
+    dqn, rule = task.out("dqn"), task.out("rule")
+    assert task.run(ALGOS="dqn", EXTRA="--episodes 3").returncode == 0
+    r = task.run(ALGOS="rule", EXTRA="--episodes 3", FAKE_MODE="stop")  # interrupted
+    assert r.returncode == 0 and os.path.exists(os.path.join(rule, "checkpoint.grl")), r
+    # Another --episodes: the finished run is stale; the interrupted one is not (a resume takes
+    # --episodes from its command line), but does not run either.
+    r = task.run(ALGOS="dqn rule", EXTRA="--episodes 4")
+    assert r.returncode == 2 and not r.stdout, r
+    lines = r.stderr.splitlines()
+    assert lines[0] == (f"slurm-sweep: {dqn}: stale: episodes is 3 in its config.json, 4 in "
+                        "this sweep"), lines
+    assert len(lines) == 2 and "1 runs were made with another configuration; RERUN_STALE=1" \
+        in lines[1], lines
+    # Another --set: both are stale.
+    r = task.run(ALGOS="dqn rule", EXTRA="--episodes 3 --set gamma=0.5")
+    assert r.returncode == 2 and not r.stdout, r
+    why = 'its config.json lacks gamma, which is "0.5" in this sweep'
+    for out in (dqn, rule):
+        assert f"slurm-sweep: {out}: stale: {why}\n" in r.stderr, r.stderr
+    assert [len(task.recorded(e)) for e in ("dqn", "rule")] == [1, 1]  # nothing ran
+    # RERUN_STALE=1: both start afresh, the interrupted one too, and are then complete.
+    extra = ["--episodes", "3", "--set", "gamma=0.5"]
+    r = task.run(ALGOS="dqn rule", EXTRA=" ".join(extra), RERUN_STALE="1")
+    assert r.returncode == 0, r
+    for entry, out in (("dqn", dqn), ("rule", rule)):
+        assert f"slurm-sweep: {out}: stale ({why}): started afresh (RERUN_STALE=1)" \
+            in r.stdout, r.stdout
+        got = task.recorded(entry)
+        assert len(got) == 2 and got[1] == task.fresh_args(entry, ["--algo", entry], extra), got
+    r = task.run(ALGOS="dqn rule", EXTRA=" ".join(extra))
+    assert r.returncode == 0 and r.stdout.count("already complete") == 2, r
+    # A moved sweep: config.json's work_dir names the old place, which does not count.
+    moved = Task(task.script, task.fake, task.sweep + "-moved")
+    os.rename(task.sweep, moved.sweep)
+    r = moved.run(ALGOS="dqn rule", EXTRA=" ".join(extra))
+    assert r.returncode == 0 and r.stdout.count("already complete") == 2, r
+    os.rename(moved.sweep, task.sweep)
+    # An interrupted run resumes with a raised --episodes.
+    assert task.run(ALGOS="random", EXTRA="--episodes 3", FAKE_MODE="stop").returncode == 0
+    r = task.run(ALGOS="random", EXTRA="--episodes 4")
+    assert r.returncode == 0, r
+    assert task.recorded("random")[-1] == task.resume_args("random", ["--episodes", "4"])
+    # A grl-train that refuses the command line stops the task before anything runs.
+    refusing = os.path.join(tmp, "refusing-grl-train")
+    os.makedirs(tmp)
+    with open(refusing, "w") as f:
+        f.write("#!/bin/sh\necho 'grl-train: --set bogus=1: no such key' >&2\nexit 2\n")
+    os.chmod(refusing, 0o755)
+    r = task.run(ALGOS="rule dqn", GRL_TRAIN=refusing)
+    assert r.returncode == 2 and not r.stdout, r
+    assert "--print-config failed (exit 2): grl-train: --set bogus=1: no such key" \
+        in r.stderr, r.stderr
+    assert [len(task.recorded(e)) for e in ("dqn", "rule")] == [2, 2]
 
 
 def check_lock(task):
@@ -295,8 +406,9 @@ def main():
         check_default_grid(task("default"))
         check_extra_and_resume(task("extra"))
         check_grl_train_lookup(task("lookup"), os.path.join(tmp, "lookup-files"))
-        check_bad_setup(task("bad"))
+        check_bad_setup(task("bad"), os.path.join(tmp, "bad-files"))
         check_logs_and_failures(task("logs"))
+        check_stale(task("stale"), os.path.join(tmp, "stale-files"))
         check_lock(task("lock"))
         # scancel: SIGTERM to every process of the job; scancel --batch or a kill: to the
         # shell alone; --signal=B:USR1@...: the early warning, then the time limit's SIGTERM.
