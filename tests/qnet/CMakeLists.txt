@@ -1,5 +1,5 @@
 grl_add_doctest(qnet SOURCES test_q_network.cpp test_q_network_gradients.cpp
-                test_q_network_graph_layers.cpp LABELS qnet)
+                test_q_network_graph_layers.cpp test_q_network_parameters.cpp LABELS qnet)
 # PyTorch golden values of the whole network: Q, gradients, one Adam step
 # (scripts/make_qnet_golden.py wrote the file; no Python at test time).
 grl_add_doctest(qnet_golden SOURCES test_qnet_golden.cpp LABELS qnet)

@@ -79,7 +79,10 @@ TEST_CASE("loading into another network or agent fails and names what differs") 
   grl::save_checkpoint(agent, path);
   SUBCASE("another head") {
     SmallDuelingDQN other(fast_parameters(1));
-    CHECK_THROWS_WITH_AS(grl::load_checkpoint(other, path), doctest::Contains("differs"), grl::io::CheckpointError);
+    // The error names the layer whose shape differs, as the network's walk names it.
+    CHECK_THROWS_WITH_AS(grl::load_checkpoint(other, path),
+                         doctest::Contains("'DuelingHead 32x(1+3)' in this network (layer head)"),
+                         grl::io::CheckpointError);
   }
   SUBCASE("another number of slots") {
     grl::DQNAgent<10, 8, 3> other(fast_parameters(1));

@@ -25,6 +25,7 @@
 #include <stdexcept>
 #include <cstdint>
 #include <filesystem>
+#include <iterator>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -58,25 +59,40 @@ inline std::vector<std::string> signature_elements(std::string_view s) {
 
 }  // namespace detail
 
-/// "" when equal, else a sentence naming the first differing shape element.
-inline std::string describe_shape_difference(std::string_view in_file, std::string_view expected) {
+/// "" when equal, else a sentence naming the first differing shape element. `elements` are
+/// the network's, with `.text` (the element) and `.layer` (the layer it describes, or ""), as
+/// its walk gives them (GraphQNetwork::shape_elements); the sentence names that layer.
+template <class Elements>
+std::string describe_shape_difference(std::string_view in_file, std::string_view expected, const Elements& elements) {
   if (in_file == expected) return {};
   const auto a = detail::signature_elements(in_file);
-  const auto b = detail::signature_elements(expected);
   std::size_t i = 0;
-  while (i < a.size() && i < b.size() && a[i] == b[i]) ++i;
+  auto b = std::begin(elements);
+  const auto end = std::end(elements);
+  while (i < a.size() && b != end && a[i] == b->text) ++i, ++b;
+  auto of_layer = [&] { return b->layer.empty() ? std::string() : " (layer " + b->layer + ")"; };
   std::string what;
-  if (i < a.size() && i < b.size()) {
-    what = "shape element " + std::to_string(i) + " differs: '" + a[i] + "' in the file, '" +
-           b[i] + "' in this network";
+  if (i < a.size() && b != end) {
+    what = "shape element " + std::to_string(i) + " differs: '" + a[i] + "' in the file, '" + b->text +
+           "' in this network" + of_layer();
   } else if (i < a.size()) {
     what = "the file's network has an extra element " + std::to_string(i) + " '" + a[i] + "'";
-  } else if (i < b.size()) {
-    what = "this network has an extra element " + std::to_string(i) + " '" + b[i] + "'";
+  } else if (b != end) {
+    what = "this network has an extra element " + std::to_string(i) + " '" + b->text + "'" + of_layer();
   } else {
     what = "the signatures differ in their punctuation";
   }
   return what + " (file: " + std::string(in_file) + "; network: " + std::string(expected) + ")";
+}
+
+/// As above for a network known by its signature only (its elements split from it).
+inline std::string describe_shape_difference(std::string_view in_file, std::string_view expected) {
+  struct Element {
+    std::string text, layer;
+  };
+  std::vector<Element> elements;
+  for (auto& e : detail::signature_elements(expected)) elements.push_back({std::move(e), {}});
+  return describe_shape_difference(in_file, expected, elements);
 }
 
 class CheckpointWriter {
@@ -225,6 +241,13 @@ class CheckpointReader {
   /// Throws CheckpointError naming the first differing shape when the signatures differ.
   void require_shape(std::string_view expected) const {
     const auto diff = describe_shape_difference(signature_, expected);
+    if (!diff.empty()) fail("holds a network of another shape: " + diff);
+  }
+  /// As above with the network's elements (see describe_shape_difference): the error names
+  /// the differing layer.
+  template <class Elements>
+  void require_shape(std::string_view expected, const Elements& elements) const {
+    const auto diff = describe_shape_difference(signature_, expected, elements);
     if (!diff.empty()) fail("holds a network of another shape: " + diff);
   }
 

@@ -183,6 +183,12 @@ class Chain<In, Scalar, Cap, Layers<Specs...>> {
   /// "Dense 8x32 bias relu|Dense 32x32 bias relu".
   std::string describe() const { return describe_each(std::make_index_sequence<layer_count>{}); }
 
+  /// f(i, layer i, offset(i)) for each layer, in order.
+  template <class F>
+  void for_each_layer(F&& f) const {
+    each_layer(f, std::make_index_sequence<layer_count>{});
+  }
+
  private:
   template <std::size_t... I>
   static layers_tuple make(int max_rows, std::index_sequence<I...>) {
@@ -209,6 +215,10 @@ class Chain<In, Scalar, Cap, Layers<Specs...>> {
       return backward_from<I - 1>(p, g, dx, need_input_grad);
     else
       return dx;
+  }
+  template <class F, std::size_t... I>
+  void each_layer(F& f, std::index_sequence<I...>) const {
+    (f(I, std::get<I>(layers_), offsets_[I]), ...);
   }
   template <std::size_t... I>
   std::string describe_each(std::index_sequence<I...>) const {

@@ -6,6 +6,7 @@
 #include <grl/nn/init.hpp>
 #include <grl/nn/kernels.hpp>
 #include <grl/nn/layer_ops.hpp>
+#include <grl/nn/parameter_blocks.hpp>
 
 #include <cstddef>
 #include <stdexcept>
@@ -14,8 +15,8 @@
 
 namespace grl {
 
-/// A bound Dense layer. Parameters (in this order in its block): W, In x Out row-major
-/// (the transpose of PyTorch's Linear.weight), then b (Out) if BiasP is WithBias.
+/// A bound Dense layer. Parameters (in this order in its block, `parameter_blocks`): W, In x
+/// Out row-major (the transpose of PyTorch's Linear.weight), then b (Out) if BiasP is WithBias.
 template <int In, int Out, Activation Act, BiasPolicy BiasP, class Scalar, Capability Cap>
 class DenseLayer {
   static_assert(In > 0, "Dense: input width must be positive");
@@ -27,6 +28,8 @@ class DenseLayer {
   static constexpr bool has_bias = BiasP::enabled;
   static constexpr std::size_t weight_count = static_cast<std::size_t>(In) * Out;
   static constexpr std::size_t parameter_count = weight_count + (has_bias ? Out : 0);
+  static constexpr const char* kind = "dense";
+  static constexpr auto parameter_blocks = linear_blocks<has_bias>(In, Out);
   using scalar_type = Scalar;
   using capability = Cap;
   using activation = Act;

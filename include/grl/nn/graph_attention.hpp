@@ -31,6 +31,7 @@
 #include <grl/nn/kernels.hpp>
 #include <grl/nn/layer_ops.hpp>
 #include <grl/nn/neighbourhood.hpp>
+#include <grl/nn/parameter_blocks.hpp>
 
 #include <algorithm>
 #include <cstddef>
@@ -80,6 +81,17 @@ class GraphAttentionLayer {
   static constexpr std::size_t offset_dst = weight_count + attention_count;
   static constexpr std::size_t offset_bias = weight_count + 2 * attention_count;
   static constexpr std::size_t parameter_count = offset_bias + (has_bias ? Out : 0);
+  static constexpr const char* kind = "graph_attention";
+  /// PyG GATConv's state_dict names.
+  static constexpr auto parameter_blocks = [] {
+    const std::array<ParameterBlock, 3> common{weight_block("lin.weight", 0, In, transformed_width),
+                                               head_vector_block("att_src", offset_src, Heads, head_width),
+                                               head_vector_block("att_dst", offset_dst, Heads, head_width)};
+    if constexpr (has_bias)
+      return std::array{common[0], common[1], common[2], vector_block("bias", offset_bias, Out)};
+    else
+      return common;
+  }();
   using scalar_type = Scalar;
   using capability = Cap;
   using activation = Act;

@@ -9,6 +9,7 @@
 #include <grl/nn/init.hpp>
 #include <grl/nn/kernels.hpp>
 #include <grl/nn/layer_ops.hpp>
+#include <grl/nn/parameter_blocks.hpp>
 
 #include <cstddef>
 #include <stdexcept>
@@ -33,6 +34,8 @@ class GraphConvLayer {
   static constexpr bool self_loops_only = std::is_same_v<Agg, SelfLoopAggregation>;
   static constexpr std::size_t weight_count = static_cast<std::size_t>(In) * Out;
   static constexpr std::size_t parameter_count = weight_count + (has_bias ? Out : 0);
+  static constexpr const char* kind = "graph_conv";
+  static constexpr auto parameter_blocks = linear_blocks<has_bias>(In, Out);
   using scalar_type = Scalar;
   using capability = Cap;
   using activation = Act;

@@ -26,6 +26,7 @@
 #include <grl/nn/kernels.hpp>
 #include <grl/nn/layer_ops.hpp>
 #include <grl/nn/neighbourhood.hpp>
+#include <grl/nn/parameter_blocks.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -65,6 +66,21 @@ class GraphSageLayer {
   static constexpr std::size_t offset_root = weight_count;
   static constexpr std::size_t offset_bias = weight_count * (has_root ? 2 : 1);
   static constexpr std::size_t parameter_count = offset_bias + (has_bias ? Out : 0);
+  static constexpr const char* kind = "graph_sage";
+  /// PyG SAGEConv's state_dict names: lin_l the neighbours (with the bias), lin_r the root.
+  static constexpr auto parameter_blocks = [] {
+    constexpr ParameterBlock neigh = weight_block("lin_l.weight", 0, In, Out);
+    constexpr ParameterBlock root = weight_block("lin_r.weight", offset_root, In, Out);
+    constexpr ParameterBlock bias = vector_block("lin_l.bias", offset_bias, Out);
+    if constexpr (has_root && has_bias)
+      return std::array{neigh, root, bias};
+    else if constexpr (has_root)
+      return std::array{neigh, root};
+    else if constexpr (has_bias)
+      return std::array{neigh, bias};
+    else
+      return std::array{neigh};
+  }();
   /// F.normalize's eps.
   static constexpr double normalize_eps = 1e-12;
   using scalar_type = Scalar;

@@ -1,7 +1,10 @@
 #pragma once
 // An Agent's state as checkpoint sections, and checkpoint files of it. Sections: "agent"
 // (target rule, scalar size, counters), "online", "target", "adam", "rng", and "replay" when
-// asked for, with "priorities" beside it for an agent with prioritized replay.
+// asked for, with "priorities" beside it for an agent with prioritized replay. "online" and
+// "target" hold the network's flat parameter vector, whose layout its parameter walk names
+// (GraphQNetwork::for_each_parameter: each block's name, shape and offset); "adam" holds
+// Adam's two moments in that layout, one after the other.
 // Hyper-parameters are not stored: they are the run's configuration, so load into an agent
 // built with the same AgentParameters (the seed may differ: the random stream comes from the
 // file).
@@ -50,7 +53,10 @@ struct AgentPersistence {
   static void read(const io::CheckpointReader& r, A& a) {
     using S = typename A::scalar_type;
     static_assert(std::is_trivially_copyable_v<Rng>, "the random stream is checkpointed as its bytes");
-    r.require_shape(a.shape_signature());
+    if constexpr (requires { a.online_.shape_elements(); })
+      r.require_shape(a.shape_signature(), a.online_.shape_elements());
+    else
+      r.require_shape(a.shape_signature());
     auto meta = r.section("agent");
     const auto rule = meta.get_string("target rule", 64);
     if (rule != A::target_rule::name) {

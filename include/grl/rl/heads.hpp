@@ -6,7 +6,9 @@
 #include <grl/nn/activation.hpp>
 #include <grl/nn/concepts.hpp>
 #include <grl/nn/dense.hpp>
+#include <grl/nn/parameter_blocks.hpp>
 
+#include <array>
 #include <concepts>
 #include <cstddef>
 #include <string>
@@ -41,6 +43,14 @@ class DuelingHeadLayer {
   static constexpr int input_width = In;
   static constexpr int output_width = A;
   static constexpr std::size_t parameter_count = streams::parameter_count;
+  static constexpr const char* kind = "dueling_head";
+  static constexpr bool has_bias = true;
+  using activation = Identity;
+  /// The two streams as PyTorch's two Linear layers: value (In -> 1), advantage (In -> A),
+  /// column slices of W and b.
+  static constexpr std::array<ParameterBlock, 4> parameter_blocks{
+      weight_block("value.weight", 0, In, 1, 1 + A), vector_block("value.bias", streams::weight_count, 1),
+      weight_block("advantage.weight", 1, In, A, 1 + A), vector_block("advantage.bias", streams::weight_count + 1, A)};
   using scalar_type = Scalar;
   using capability = Cap;
 

@@ -10,6 +10,7 @@
 #include <grl/nn/graph_attention.hpp>
 #include <grl/nn/graph_conv.hpp>
 #include <grl/nn/graph_sage.hpp>
+#include <grl/nn/parameter_blocks.hpp>
 #include <grl/nn/parameter_store.hpp>
 #include <grl/core/rng.hpp>
 #include <grl/rl/heads.hpp>
@@ -21,6 +22,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace grl {
@@ -92,8 +94,11 @@ concept ArchitectureFor =
 
 /// Q-network over GraphBatch<N, F, Scalar>, A actions per node.
 ///
-/// Parameters are one flat vector in the order encoder, graph conv, graph FC, policy, head
-/// (each layer: W row-major In x Out, then bias). forward/backward never allocate. The
+/// Parameters are one flat vector in the order encoder, graph conv, graph FC, policy, head,
+/// each layer's block laid out by its `parameter_blocks` table; for_each_parameter walks them
+/// under PyTorch / PyG names (encoder.0.weight, ..., head.value.bias), and the shape signature,
+/// the export (grl-train --export) and the checkpoints follow that walk. forward/backward
+/// never allocate. The
 /// encoder and graph conv run on every node; the graph FC, policy and head only on agent rows
 /// (mask 1), the only rows whose Q is not 0 by definition.
 ///
@@ -247,13 +252,59 @@ class GraphQNetwork : public ParameterStore<Scalar, Cap> {
 
   int max_batch() const { return max_batch_; }
 
-  /// Names the shapes, for checkpoints, e.g.
+  /// The layers with parameters in parameter order: f(site, layer), the site naming the layer
+  /// as PyTorch's module would ("encoder.0", "graph_conv", "graph_fc.0", "policy.1", "head").
+  template <class Fn>
+  void for_each_layer(Fn&& f) const {
+    auto chain = [&](const char* block, const auto& c, std::size_t base) {
+      c.for_each_layer([&](std::size_t i, const auto& layer, std::size_t offset) {
+        f(LayerSite{std::string(block) + "." + std::to_string(i), block, i, base + offset}, layer);
+      });
+    };
+    chain("encoder", encoder_, 0);
+    f(LayerSite{"graph_conv", "graph_conv", 0, off_graph_conv}, graph_conv_);
+    chain("graph_fc", graph_fc_, off_graph_fc);
+    chain("policy", policy_, off_policy);
+    f(LayerSite{"head", "head", 0, off_head}, head_);
+  }
+
+  /// Every named parameter block, in the order of for_each_layer and of each layer's table:
+  /// f(NamedParameter<const Scalar>) here, f(NamedParameter<Scalar>) (values writable) on a
+  /// non-const network.
+  template <class Fn>
+  void for_each_parameter(Fn&& f) const {
+    walk_parameters(params_.data(), f);
+  }
+  template <class Fn>
+  void for_each_parameter(Fn&& f) {
+    walk_parameters(params_.data(), f);
+  }
+
+  /// The shape signature's elements: "GraphQNetwork", "N=40", "F=8", "A=3", then each layer's
+  /// description (named by its site) with "Concat W" before the policy.
+  std::vector<ShapeElement> shape_elements() const {
+    std::vector<ShapeElement> e{{"GraphQNetwork", ""},
+                                {"N=" + std::to_string(N), ""},
+                                {"F=" + std::to_string(F), ""},
+                                {"A=" + std::to_string(A), ""}};
+    for_each_layer([&](const LayerSite& site, const auto& layer) {
+      if (site.block == std::string_view("policy") && site.index == 0)
+        e.push_back({"Concat " + std::to_string(concat_width), ""});
+      e.push_back({layer.describe(), site.name});
+    });
+    return e;
+  }
+
+  /// Names the shapes, for checkpoints: the elements as
   /// "GraphQNetwork<N=40,F=8,A=3>[Dense 8x32 bias relu|...|Concat 64|...|Dense 32x3 bias identity]".
   std::string shape_signature() const {
-    return "GraphQNetwork<N=" + std::to_string(N) + ",F=" + std::to_string(F) + ",A=" +
-           std::to_string(A) + ">[" + encoder_.describe() + "|" + graph_conv_.describe() + "|" +
-           graph_fc_.describe() + "|Concat " + std::to_string(concat_width) + "|" +
-           policy_.describe() + "|" + head_.describe() + "]";
+    const auto e = shape_elements();
+    std::string s = e[0].text + "<" + e[1].text + "," + e[2].text + "," + e[3].text + ">[";
+    for (std::size_t i = 4; i < e.size(); ++i) {
+      if (i > 4) s += '|';
+      s += e[i].text;
+    }
+    return s + "]";
   }
 
  private:
@@ -276,6 +327,16 @@ class GraphQNetwork : public ParameterStore<Scalar, Cap> {
       d_graph_.assign(static_cast<std::size_t>(max_batch) * N * graph_width, Scalar(0));
       d_encoder_.assign(static_cast<std::size_t>(max_batch) * N * encoder_width, Scalar(0));
     }
+  }
+  template <class S, class Fn>
+  void walk_parameters(S* p, Fn& f) const {
+    for_each_layer([&]<class L>(const LayerSite& site, const L&) {
+      static_assert(NamedParameterLayer<L>,
+                    "GraphQNetwork: every layer names its parameter blocks (a constexpr parameter_blocks table "
+                    "covering parameter_count, nn/parameter_blocks.hpp)");
+      for (const ParameterBlock& b : L::parameter_blocks)
+        f(NamedParameter<S>{site.name + "." + b.name, b, site.offset + b.offset, p + site.offset + b.offset});
+    });
   }
   // dst row d (leading dimension W) = src row s (leading dimension ld).
   template <int W>
