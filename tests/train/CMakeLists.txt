@@ -8,6 +8,7 @@ if(TARGET grl_train_app)
   grl_add_doctest(train_config SOURCES test_config.cpp LIBS grl_train_app LABELS train)
   # --export's arrays (network_arrays.hpp is free of libsumo, like the configuration).
   grl_add_doctest(train_network_arrays SOURCES test_network_arrays.cpp LIBS grl_train_app LABELS train)
+  target_compile_definitions(train_network_arrays PRIVATE GRL_TRAIN_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 else()
   grl_missing("train_config and train_network_arrays are not built: they need the applications' headers (GRL_BUILD_APPS=ON) and nlohmann_json 3 (Debian package nlohmann-json3-dev)")
 endif()
