@@ -230,3 +230,19 @@ TEST_CASE("priorities' checkpoint bytes: an exact round trip, and damage is name
     CHECK_THROWS_WITH_AS(read(longer), doctest::Contains("1 bytes after the priorities"), grl::io::CheckpointError);
   }
 }
+
+TEST_CASE("the samplers' importance weights for the agent: none for uniform, the batch's drawn ones") {
+  Buffer buffer(16);
+  Sampler sampler(16, grl::PriorityOptions{});
+  push_episode(buffer, sampler, 0.0f, 6, true);
+  sampler.update_priorities(std::vector<std::int64_t>{0, 1, 2}, std::vector<double>{4.0, 0.5, 2.0});
+  Sample sample(4);
+  grl::Rng rng(3);
+  sampler.draw(buffer, rng, sample, 0);
+  const auto w = sampler.weights(sample, 3);
+  REQUIRE(w.size() == 3);
+  CHECK(w.data() == sample.weights.data());
+  CHECK(*std::min_element(sample.weights.begin(), sample.weights.end()) < 1.0f);  // not all 1: weights matter
+  const grl::UniformSampler<N, F, float> uniform;
+  CHECK(uniform.weights(sample, 3).empty());  // every weight 1
+}

@@ -3,6 +3,7 @@
 
 #include <grl/rl/agents.hpp>
 #include <grl/rl/parameters.hpp>
+#include <grl/replay/prioritized.hpp>
 
 #include <doctest/doctest.h>
 
@@ -128,4 +129,37 @@ TEST_CASE("the agent refuses what validate refuses, with the same error") {
   CHECK_THROWS_WITH_AS(Agent{p}, doctest::Contains("replay_capacity = 1"), grl::ParameterError);
   p.replay_capacity = 2;
   CHECK_NOTHROW(Agent{p});
+}
+
+TEST_CASE("Adam's and prioritized replay's fields: their options' defaults, one range for both") {
+  const grl::AgentParameters p;
+  const grl::AdamOptions adam;
+  const grl::PriorityOptions priority;
+  CHECK(p.learning_rate == adam.lr);
+  CHECK(p.adam_beta1 == adam.beta1);
+  CHECK(p.adam_beta2 == adam.beta2);
+  CHECK(p.adam_epsilon == adam.eps);
+  CHECK(p.priority_alpha == priority.alpha);
+  CHECK(p.priority_beta == priority.beta);
+  CHECK(p.priority_beta_steps == priority.beta_steps);
+  CHECK(p.priority_epsilon == priority.epsilon);
+  // The same value is refused by the agent's table and by the options' own, with the same range.
+  auto expected = [](auto&& f) -> std::string {
+    try {
+      f();
+    } catch (const grl::ParameterError& e) {
+      return e.expected();
+    }
+    return "accepted";
+  };
+  grl::AgentParameters q;
+  q.adam_epsilon = 0.0;
+  CHECK(expected([&] { grl::validate(q); }) == "a number > 0");
+  CHECK(expected([] { grl::Adam<float>(2, {1e-3, 0.9, 0.999, 0.0}); }) == "a number > 0");
+  q = {};
+  q.priority_epsilon = 2.0;
+  CHECK(expected([&] { grl::validate(q); }) == "a number in (0, 1]");
+  CHECK(expected([] { grl::PrioritizedSampler<2, 2>(4, {0.6, 0.4, 10, 2.0}); }) == "a number in (0, 1]");
+  CHECK(grl::adam_options(p).lr == p.learning_rate);
+  CHECK(grl::priority_options(p).beta_steps == p.priority_beta_steps);
 }

@@ -2,12 +2,17 @@
 // First-order optimizers over flat parameter/gradient spans. State is allocated once in the
 // constructor; step() never allocates.
 
+#include <grl/core/fields.hpp>
+
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <cstddef>
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <type_traits>
 #include <vector>
 
 namespace grl {
@@ -22,7 +27,8 @@ inline void check_span_sizes(const char* who, std::size_t expected, std::size_t 
 }
 }  // namespace detail
 
-/// Adam's hyper-parameters. eps defaults to the reference code's 1e-4 (PyTorch's is 1e-8).
+/// Adam's hyper-parameters: the defaults of AgentParameters' too. eps defaults to the
+/// reference code's 1e-4 (PyTorch's is 1e-8).
 struct AdamOptions {
   double lr = 1e-4;
   double beta1 = 0.9;
@@ -30,20 +36,37 @@ struct AdamOptions {
   double eps = 1e-4;
 };
 
+/// The keys Adam's fields go by in a field table (AgentParameters names them its own way).
+struct AdamKeys {
+  std::string_view lr = "lr", beta1 = "beta1", beta2 = "beta2", eps = "eps";
+};
+
+/// Adam's fields and their ranges, listed once (grl/core/fields.hpp): AdamOptions' field table
+/// and, under its keys, AgentParameters'.
+template <class Real, class Visitor>
+void adam_fields(Visitor&& v, const AdamKeys& k, Real& lr, Real& beta1, Real& beta2, Real& eps) {
+  using fields::Range;
+  v.real(k.lr, lr, Range::positive());
+  v.real(k.beta1, beta1, Range{0.0, 1.0, false, true});
+  v.real(k.beta2, beta2, Range{0.0, 1.0, false, true});
+  v.real(k.eps, eps, Range::positive());
+}
+
+template <class Options, class Visitor>
+  requires std::same_as<std::remove_const_t<Options>, AdamOptions>
+void for_each_field(Options& o, Visitor&& v) {
+  adam_fields(v, AdamKeys{}, o.lr, o.beta1, o.beta2, o.eps);
+}
+
 /// Adam (Kingma & Ba 2015) exactly as torch.optim.Adam without weight decay or amsgrad:
 /// m = b1 m + (1-b1) g; v = b2 v + (1-b2) g²; p -= lr (m / (1-b1^t)) / (sqrt(v / (1-b2^t)) + eps).
 template <class Scalar>
 class Adam {
  public:
+  /// Throws ParameterError (a std::invalid_argument) naming an option outside its range.
   Adam(std::size_t n_params, AdamOptions options = {})
       : n_(n_params), options_(options), state_(2 * n_params, Scalar(0)) {
-    if (!(options.lr > 0) || !(options.beta1 >= 0 && options.beta1 < 1) ||
-        !(options.beta2 >= 0 && options.beta2 < 1) || !(options.eps >= 0))
-      throw std::invalid_argument("Adam: lr = " + std::to_string(options.lr) + ", beta1 = " +
-                                  std::to_string(options.beta1) + ", beta2 = " +
-                                  std::to_string(options.beta2) + ", eps = " +
-                                  std::to_string(options.eps) +
-                                  "; expected lr > 0, 0 <= beta < 1, eps >= 0");
+    for_each_field(options_, fields::RangeCheck("Adam"));
   }
 
   void step(std::span<Scalar> params, std::span<const Scalar> grads) {

@@ -15,6 +15,7 @@
 // each. Sampling and priority updates allocate nothing once the tree has grown to the ring.
 
 #include <grl/core/rng.hpp>
+#include <grl/replay/priority_options.hpp>
 #include <grl/replay/replay_buffer.hpp>
 #include <grl/replay/sum_tree.hpp>
 #include <grl/core/fields.hpp>
@@ -43,16 +44,11 @@ class UniformSampler {
     if (buffer.empty()) throw std::logic_error("UniformSampler::draw: the buffer is empty");
     for (int i = 0; i < out.size(); ++i) out.indices[static_cast<std::size_t>(i)] = buffer.draw(rng);
   }
+  /// The importance weights of the first `b` transitions drawn: none (every weight 1).
+  std::span<const Scalar> weights(const sample_type&, int /*b*/) const { return {}; }
+  /// The TD errors of the transitions drawn: not needed.
   void update_priorities(std::span<const std::int64_t>, std::span<const double>) {}
   void clear() {}
-};
-
-/// α, β0 and its annealing, ε of proportional prioritized replay.
-struct PriorityOptions {
-  double alpha = 0.6;               ///< priority exponent: 0 uniform, 1 fully proportional
-  double beta = 0.4;                ///< importance-sampling exponent at step 0
-  std::int64_t beta_steps = 200'000;  ///< steps over which β grows linearly to 1
-  double epsilon = 1e-6;            ///< added to |δ|: no transition's priority is 0
 };
 
 template <int N, int F, class Scalar = float>
@@ -62,15 +58,10 @@ class PrioritizedSampler {
   using sample_type = ReplaySample<N, F, Scalar>;
   static constexpr bool prioritized = true;
 
-  /// `capacity`: the buffer's. Throws std::invalid_argument naming an option out of range.
+  /// `capacity`: the buffer's. Throws ParameterError (a std::invalid_argument) naming an
+  /// option outside its range (PriorityOptions' field table).
   PrioritizedSampler(std::int64_t capacity, const PriorityOptions& o) : tree_(capacity), options_(o) {
-    auto fail = [](const std::string& what, double v, const char* expected) {
-      throw std::invalid_argument("PrioritizedSampler: " + what + " = " + fields::format_number(v) + ", expected " + expected);
-    };
-    if (!(o.alpha >= 0.0 && o.alpha <= 1.0)) fail("alpha", o.alpha, "a number in [0, 1]");
-    if (!(o.beta >= 0.0 && o.beta <= 1.0)) fail("beta", o.beta, "a number in [0, 1]");
-    if (o.beta_steps < 0) fail("beta_steps", static_cast<double>(o.beta_steps), "an integer >= 0");
-    if (!(o.epsilon > 0.0) || !std::isfinite(o.epsilon)) fail("epsilon", o.epsilon, "a finite number > 0");
+    for_each_field(options_, fields::RangeCheck("PrioritizedSampler"));
   }
 
   /// Keeps the priorities in step with a push: its transition gets the largest priority so
@@ -107,6 +98,11 @@ class PrioritizedSampler {
       const auto r = static_cast<std::size_t>(i);
       out.weights[r] = static_cast<Scalar>(std::pow(tree_.get(out.indices[r]) / smallest, exponent));
     }
+  }
+
+  /// The importance weights of the first `b` transitions drawn (out.weights, set by draw()).
+  std::span<const Scalar> weights(const sample_type& s, int b) const {
+    return std::span<const Scalar>(s.weights).first(static_cast<std::size_t>(b));
   }
 
   /// Sets p = |δ| + ε for each position (|δ| ≥ 0 per transition). A non-finite |δ| (a

@@ -82,6 +82,33 @@ struct EpisodeStats {
   double average_q = std::numeric_limits<double>::quiet_NaN();
 };
 
+/// The agent's counters: its steps and updates, and the sums behind EpisodeStats since the
+/// last take_episode_stats(). Checkpoints hold them in the order of for_each.
+struct AgentCounters {
+  std::int64_t steps = 0;            ///< observe() calls
+  std::int64_t updates = 0;          ///< gradient steps
+  std::int64_t episode_steps = 0;    ///< observe() calls of the current accumulation
+  std::int64_t episode_updates = 0;  ///< gradient steps of the current accumulation
+  std::int64_t q_count = 0;          ///< present AV slots over its act() calls
+  double episode_reward = 0;         ///< sum of its observed rewards
+  double loss_sum = 0;               ///< sum of its losses
+  double q_sum = 0;                  ///< sum of max_a Q over its present AV slots
+
+  /// f(name, counter) for each counter, in checkpoint order (`Self` an AgentCounters, const or not).
+  template <class Self, class F>
+    requires std::same_as<std::remove_const_t<Self>, AgentCounters>
+  static void for_each(Self& c, F&& f) {
+    f("steps", c.steps);
+    f("updates", c.updates);
+    f("episode steps", c.episode_steps);
+    f("episode updates", c.episode_updates);
+    f("q count", c.q_count);
+    f("episode reward", c.episode_reward);
+    f("loss sum", c.loss_sum);
+    f("q sum", c.q_sum);
+  }
+};
+
 /// @tparam Network  a QNetwork (GraphQNetwork with PlainHead or DuelingHead, or your own)
 /// @tparam Target   PlainTarget or DoubleTarget (any TargetRule)
 /// @tparam Loss     ConfiguredLoss (AgentParameters::loss), SquaredLoss, HuberLoss, ...
@@ -105,42 +132,7 @@ class Agent {
   using replay_policy = Replay;
   using sampler_type = typename Replay::template sampler<num_nodes, num_features, scalar_type>;
 
-  explicit Agent(const AgentParameters& p = {})
-      : params_(validate(p)),
-        online_(static_cast<int>(p.batch_size), p.seed),
-        target_(online_),
-        adam_(online_.parameters().size(), adam_options(p)),
-        loss_(p),
-        exploration_(p),
-        replay_(p.replay_capacity),
-        sampler_(Replay::template make<num_nodes, num_features, scalar_type>(p)),
-        rng_(p.seed ^ 0x5eed0f0a9e7u),
-        act_batch_(Network::make_batch(1)),
-        batch_s_(Network::make_batch(static_cast<int>(p.batch_size))),
-        batch_next_(Network::make_batch(static_cast<int>(p.batch_size))),
-        sample_(static_cast<int>(p.batch_size)),
-        dq_(q_matrix::Zero(static_cast<Eigen::Index>(p.batch_size) * num_nodes, num_actions)) {
-    const auto rows = static_cast<std::size_t>(p.batch_size) * num_nodes;
-    td_actions_.assign(rows, 0);
-    td_mask_.assign(rows, 0);
-    td_next_mask_.assign(rows, 0);
-    td_targets_.assign(rows, scalar_type(0));
-    td_agent_rewards_.assign(rows, scalar_type(0));
-    td_rewards_.assign(static_cast<std::size_t>(p.batch_size), scalar_type(0));
-    td_done_.assign(static_cast<std::size_t>(p.batch_size), 0);
-    if (p.n_step > 1) {
-      td_discounts_.assign(rows, scalar_type(0));
-      // discount_for_steps_[m] = γ^m (in double, as the replay discounts the rewards), and 0
-      // for m = 0: no bootstrap.
-      discount_for_steps_.assign(static_cast<std::size_t>(p.n_step) + 1, scalar_type(0));
-      double g = 1.0;
-      for (std::size_t m = 1; m < discount_for_steps_.size(); ++m) {
-        g *= p.gamma;
-        discount_for_steps_[m] = static_cast<scalar_type>(g);
-      }
-    }
-    if constexpr (sampler_type::prioritized) td_errors_.assign(static_cast<std::size_t>(p.batch_size), 0.0);
-  }
+  explicit Agent(const AgentParameters& p = {}) : Agent(validated(p)) {}
 
   /// One action per slot (slots with mask 0 get 1, "straight", and are ignored). explore =
   /// false is greedy and touches neither the random stream nor the counters.
@@ -161,10 +153,10 @@ class Agent {
       ++present;
     }
     if (present > 0) {
-      q_sum_ += q_sum;
-      q_count_ += present;
+      counters_.q_sum += q_sum;
+      counters_.q_count += present;
     }
-    if (explore) exploration_.apply(steps_, num_actions, s.mask, rng_, a);
+    if (explore) exploration_.apply(counters_.steps, num_actions, s.mask, rng_, a);
     return a;
   }
 
@@ -187,14 +179,14 @@ class Agent {
     after_push(reward);
   }
 
-  /// One gradient step on a batch sampled from the replay; returns its loss. With
-  /// prioritized replay the loss is importance-weighted and the replayed transitions get
-  /// new priorities.
+  /// One gradient step on a batch sampled from the replay; returns its loss. The loss is
+  /// weighted by the replay policy's importance weights (prioritized replay; none for
+  /// uniform), and the policy gets each replayed transition's TD error back.
   double update() {
     const int b = static_cast<int>(params_.batch_size);
     const Eigen::Index rows = static_cast<Eigen::Index>(b) * num_nodes;
     const NStep n_step{static_cast<int>(params_.n_step), params_.gamma};
-    sampler_.draw(replay_, rng_, sample_, steps_);
+    sampler_.draw(replay_, rng_, sample_, counters_.steps);
     for (int i = 0; i < b; ++i) replay_.load_sample(sample_.indices[static_cast<std::size_t>(i)], sample_, i, n_step);
     for (int i = 0; i < b; ++i) {
       batch_s_.set_graph(i, sample_.states[i]);
@@ -205,9 +197,7 @@ class Agent {
         td_mask_[r] = sample_.states[i].mask(n);
         td_next_mask_[r] = sample_.next_states[i].mask(n);
         td_agent_rewards_[r] = sample_.agent_rewards[i](n);
-        if (!td_discounts_.empty()) {
-          td_discounts_[r] = discount_for_steps_[sample_.bootstrap_steps[i][static_cast<std::size_t>(n)]];
-        }
+        td_discounts_[r] = discount_for_steps_[sample_.bootstrap_steps[i][static_cast<std::size_t>(n)]];
       }
       td_rewards_[i] = sample_.rewards[i];
       td_done_[i] = sample_.done[i];
@@ -221,8 +211,7 @@ class Agent {
     td.done = td_done_;
     td.mask = td_mask_;
     td.next_mask = td_next_mask_;
-    td.gamma = static_cast<scalar_type>(params_.gamma);
-    td.discounts = td_discounts_;  // empty for one-step returns: γ
+    td.discounts = td_discounts_;  // γ^m per row, one-step returns included (m = 1)
 
     // Q(s') of the online network first: the forward on s below overwrites its output, and
     // backward() needs that forward on s to be the last one.
@@ -236,32 +225,28 @@ class Agent {
                               std::span<scalar_type>(td_targets_));
     }
     const q_matrix& q = online_.forward(batch_s_);
-    std::span<const scalar_type> weights;
-    if constexpr (sampler_type::prioritized) weights = std::span<const scalar_type>(sample_.weights).first(b);
-    const scalar_type loss = td_loss(loss_, q.topRows(rows), std::span<const scalar_type>(td_targets_),
-                                     td, dq_.topRows(rows), weights);
-    if constexpr (sampler_type::prioritized) {
-      // A transition's |δ| is the largest over its present AV slots: a surprise of one AV (a
-      // collision, an exit) is not diluted by the number of AVs on the road (docs/semantics.md).
-      for (int i = 0; i < b; ++i) {
-        double largest = 0.0;
-        for (int n = 0; n < num_nodes; ++n) {
-          const auto r = static_cast<std::size_t>(i * num_nodes + n);
-          if (td_mask_[r] == 0) continue;
-          const double delta = static_cast<double>(q(static_cast<Eigen::Index>(r), td_actions_[r])) -
-                               static_cast<double>(td_targets_[r]);
-          largest = std::max(largest, std::abs(delta));
-        }
-        td_errors_[static_cast<std::size_t>(i)] = largest;
+    const scalar_type loss = td_loss(loss_, q.topRows(rows), std::span<const scalar_type>(td_targets_), td,
+                                     dq_.topRows(rows), sampler_.weights(sample_, b));
+    // A transition's |δ| is the largest over its present AV slots: a surprise of one AV (a
+    // collision, an exit) is not diluted by the number of AVs on the road (docs/semantics.md).
+    for (int i = 0; i < b; ++i) {
+      double largest = 0.0;
+      for (int n = 0; n < num_nodes; ++n) {
+        const auto r = static_cast<std::size_t>(i * num_nodes + n);
+        if (td_mask_[r] == 0) continue;
+        const double delta = static_cast<double>(q(static_cast<Eigen::Index>(r), td_actions_[r])) -
+                             static_cast<double>(td_targets_[r]);
+        largest = std::max(largest, std::abs(delta));
       }
-      sampler_.update_priorities(std::span<const std::int64_t>(sample_.indices).first(static_cast<std::size_t>(b)),
-                                 td_errors_);
+      td_errors_[static_cast<std::size_t>(i)] = largest;
     }
+    sampler_.update_priorities(std::span<const std::int64_t>(sample_.indices).first(static_cast<std::size_t>(b)),
+                               td_errors_);
     online_.backward(dq_);
     adam_.step(online_.parameters(), online_.gradients());
-    ++updates_;
-    ++episode_updates_;
-    loss_sum_ += static_cast<double>(loss);
+    ++counters_.updates;
+    ++counters_.episode_updates;
+    counters_.loss_sum += static_cast<double>(loss);
     return static_cast<double>(loss);
   }
 
@@ -276,14 +261,14 @@ class Agent {
 
   /// Statistics since the last call (or construction), then starts a new accumulation.
   EpisodeStats take_episode_stats() {
+    AgentCounters& c = counters_;
     EpisodeStats s;
-    s.steps = episode_steps_;
-    s.updates = episode_updates_;
-    s.total_reward = episode_reward_;
-    if (episode_updates_ > 0) s.mean_loss = loss_sum_ / static_cast<double>(episode_updates_);
-    if (q_count_ > 0) s.average_q = q_sum_ / static_cast<double>(q_count_);
-    episode_steps_ = episode_updates_ = q_count_ = 0;
-    episode_reward_ = loss_sum_ = q_sum_ = 0;
+    s.steps = c.episode_steps;
+    s.updates = c.episode_updates;
+    s.total_reward = c.episode_reward;
+    if (c.episode_updates > 0) s.mean_loss = c.loss_sum / static_cast<double>(c.episode_updates);
+    if (c.q_count > 0) s.average_q = c.q_sum / static_cast<double>(c.q_count);
+    c = AgentCounters{c.steps, c.updates};
     return s;
   }
 
@@ -294,9 +279,9 @@ class Agent {
   }
 
   /// ε that an exploring act() would use now (1 during the random phase).
-  double epsilon() const { return exploration_.epsilon(steps_); }
-  std::int64_t steps() const { return steps_; }
-  std::int64_t updates() const { return updates_; }
+  double epsilon() const { return exploration_.epsilon(counters_.steps); }
+  std::int64_t steps() const { return counters_.steps; }
+  std::int64_t updates() const { return counters_.updates; }
   const AgentParameters& parameters() const { return params_; }
   Network& network() { return online_; }
   target_network_type& target_network() { return target_; }
@@ -307,24 +292,51 @@ class Agent {
  private:
   friend struct AgentPersistence;  // checkpoints (rl/agent_checkpoint.hpp) read and restore the state
 
-  /// The bookkeeping of observe(): counters, then an update and a target sync when due.
-  void after_push(double reward) {
-    ++steps_;
-    ++episode_steps_;
-    episode_reward_ += reward;
-    if (replay_.size() >= params_.replay_start_size && steps_ % params_.update_interval == 0) {
-      update();
+  // The parameters validated once, for every part of the agent.
+  explicit Agent(const ValidParameters& p)
+      : params_(p.get()),
+        online_(static_cast<int>(p->batch_size), p->seed),
+        target_(online_),
+        adam_(online_.parameters().size(), adam_options(p)),
+        loss_(p),
+        exploration_(p),
+        replay_(p->replay_capacity),
+        sampler_(Replay::template make<num_nodes, num_features, scalar_type>(p)),
+        rng_(p->seed ^ 0x5eed0f0a9e7u),
+        act_batch_(Network::make_batch(1)),
+        batch_s_(Network::make_batch(static_cast<int>(p->batch_size))),
+        batch_next_(Network::make_batch(static_cast<int>(p->batch_size))),
+        sample_(static_cast<int>(p->batch_size)),
+        dq_(q_matrix::Zero(static_cast<Eigen::Index>(p->batch_size) * num_nodes, num_actions)) {
+    const auto rows = static_cast<std::size_t>(p->batch_size) * num_nodes;
+    td_actions_.assign(rows, 0);
+    td_mask_.assign(rows, 0);
+    td_next_mask_.assign(rows, 0);
+    td_targets_.assign(rows, scalar_type(0));
+    td_agent_rewards_.assign(rows, scalar_type(0));
+    td_discounts_.assign(rows, scalar_type(0));
+    td_rewards_.assign(static_cast<std::size_t>(p->batch_size), scalar_type(0));
+    td_done_.assign(static_cast<std::size_t>(p->batch_size), 0);
+    td_errors_.assign(static_cast<std::size_t>(p->batch_size), 0.0);
+    // discount_for_steps_[m] = γ^m (in double, as the replay discounts the rewards), and 0 for
+    // m = 0: no bootstrap.
+    discount_for_steps_.assign(static_cast<std::size_t>(p->n_step) + 1, scalar_type(0));
+    double g = 1.0;
+    for (std::size_t m = 1; m < discount_for_steps_.size(); ++m) {
+      g *= p->gamma;
+      discount_for_steps_[m] = static_cast<scalar_type>(g);
     }
-    if (steps_ % params_.target_update_interval == 0) sync_target();
   }
 
-  static AdamOptions adam_options(const AgentParameters& p) {
-    AdamOptions o;
-    o.lr = p.learning_rate;
-    o.beta1 = p.adam_beta1;
-    o.beta2 = p.adam_beta2;
-    o.eps = p.adam_epsilon;
-    return o;
+  /// The bookkeeping of observe(): counters, then an update and a target sync when due.
+  void after_push(double reward) {
+    ++counters_.steps;
+    ++counters_.episode_steps;
+    counters_.episode_reward += reward;
+    if (replay_.size() >= params_.replay_start_size && counters_.steps % params_.update_interval == 0) {
+      update();
+    }
+    if (counters_.steps % params_.target_update_interval == 0) sync_target();
   }
 
   AgentParameters params_;
@@ -342,17 +354,11 @@ class Agent {
   std::vector<std::int32_t> td_actions_;
   std::vector<std::uint8_t> td_mask_, td_next_mask_, td_done_;
   std::vector<scalar_type> td_targets_, td_rewards_, td_agent_rewards_;
-  std::vector<scalar_type> td_discounts_, discount_for_steps_;  // n-step only
-  std::vector<double> td_errors_;                               // prioritized only
+  std::vector<scalar_type> td_discounts_;       // γ^m of each row's bootstrap, 0 for none
+  std::vector<scalar_type> discount_for_steps_;  // γ^m for m = 0..n_step (γ^0 → 0: no bootstrap)
+  std::vector<double> td_errors_;               // each transition's |δ|, for the replay policy
 
-  std::int64_t steps_ = 0;
-  std::int64_t updates_ = 0;
-  std::int64_t episode_steps_ = 0;
-  std::int64_t episode_updates_ = 0;
-  std::int64_t q_count_ = 0;
-  double episode_reward_ = 0;
-  double loss_sum_ = 0;
-  double q_sum_ = 0;
+  AgentCounters counters_;
 };
 
 }  // namespace grl

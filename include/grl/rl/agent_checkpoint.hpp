@@ -30,14 +30,7 @@ struct AgentPersistence {
     auto& meta = w.section("agent");
     meta.put_string(A::target_rule::name);
     meta.put<std::uint32_t>(sizeof(S));
-    meta.put<std::int64_t>(a.steps_);
-    meta.put<std::int64_t>(a.updates_);
-    meta.put<std::int64_t>(a.episode_steps_);
-    meta.put<std::int64_t>(a.episode_updates_);
-    meta.put<std::int64_t>(a.q_count_);
-    meta.put<double>(a.episode_reward_);
-    meta.put<double>(a.loss_sum_);
-    meta.put<double>(a.q_sum_);
+    AgentCounters::for_each(a.counters_, [&](const char*, const auto& counter) { meta.put(counter); });
     meta.put<std::int64_t>(static_cast<std::int64_t>(a.adam_.step_count()));
     w.section("online").put_span(std::span<const S>(a.online_.parameters()));
     w.section("target").put_span(std::span<const S>(a.target_.parameters()));
@@ -68,18 +61,14 @@ struct AgentPersistence {
       throw io::CheckpointError(r.what() + ": scalars of " + std::to_string(scalar_size) +
                                 " bytes, this network uses " + std::to_string(sizeof(S)));
     }
-    const auto steps = meta.get<std::int64_t>("steps");
-    const auto updates = meta.get<std::int64_t>("updates");
-    const auto episode_steps = meta.get<std::int64_t>("episode steps");
-    const auto episode_updates = meta.get<std::int64_t>("episode updates");
-    const auto q_count = meta.get<std::int64_t>("q count");
-    const auto episode_reward = meta.get<double>("episode reward");
-    const auto loss_sum = meta.get<double>("loss sum");
-    const auto q_sum = meta.get<double>("q sum");
+    AgentCounters counters;
+    AgentCounters::for_each(counters, [&]<class T>(const char* name, T& counter) { counter = meta.get<T>(name); });
     const auto adam_steps = meta.get<std::int64_t>("adam steps");
-    if (steps < 0 || updates < 0 || adam_steps < 0 || episode_steps < 0 || episode_updates < 0 || q_count < 0) {
-      throw io::CheckpointError(r.what() + ": negative counters (steps " + std::to_string(steps) + ", updates " +
-                                std::to_string(updates) + ")");
+    const AgentCounters& c = counters;
+    if (c.steps < 0 || c.updates < 0 || adam_steps < 0 || c.episode_steps < 0 || c.episode_updates < 0 ||
+        c.q_count < 0) {
+      throw io::CheckpointError(r.what() + ": negative counters (steps " + std::to_string(c.steps) + ", updates " +
+                                std::to_string(c.updates) + ")");
     }
     // Everything is read into temporaries first: on an error the agent keeps its state
     // (except the replay, which a damaged section leaves empty).
@@ -125,14 +114,7 @@ struct AgentPersistence {
     std::copy(adam.begin(), adam.end(), a.adam_.state().begin());
     a.adam_.set_step_count(adam_steps);
     a.rng_ = rng;
-    a.steps_ = steps;
-    a.updates_ = updates;
-    a.episode_steps_ = episode_steps;
-    a.episode_updates_ = episode_updates;
-    a.q_count_ = q_count;
-    a.episode_reward_ = episode_reward;
-    a.loss_sum_ = loss_sum;
-    a.q_sum_ = q_sum;
+    a.counters_ = counters;
   }
 };
 

@@ -17,9 +17,10 @@ namespace grl {
 
 class Exploration {
  public:
-  explicit Exploration(const AgentParameters& p)
-      : random_steps_(validate(p).random_steps), start_(p.epsilon_start), end_(p.epsilon_end),
-        decay_(p.epsilon_decay_steps), mode_(p.exploration) {}
+  explicit Exploration(const AgentParameters& p) : Exploration(validated(p)) {}
+  explicit Exploration(const ValidParameters& p)
+      : random_steps_(p->random_steps), start_(p->epsilon_start), end_(p->epsilon_end),
+        decay_(p->epsilon_decay_steps), mode_(p->exploration) {}
 
   bool in_random_phase(std::int64_t step) const { return step < random_steps_; }
 

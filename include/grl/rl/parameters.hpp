@@ -4,6 +4,8 @@
 //   struct MyParams : grl::AgentParameters { MyParams() { gamma = 0.99; } };
 
 #include <grl/core/fields.hpp>
+#include <grl/nn/optimizer.hpp>
+#include <grl/replay/priority_options.hpp>
 
 #include <array>
 #include <concepts>
@@ -23,11 +25,11 @@ enum class ExplorationMode : std::uint8_t {
 inline constexpr std::array<std::string_view, 2> exploration_mode_names{"joint", "per_agent"};
 
 struct AgentParameters {
-  // Optimiser (Adam).
-  double learning_rate = 1e-4;
-  double adam_beta1 = 0.9;
-  double adam_beta2 = 0.999;
-  double adam_epsilon = 1e-4;  ///< the reference code's (pfrl) value
+  // Optimiser (Adam): AdamOptions' defaults.
+  double learning_rate = AdamOptions{}.lr;
+  double adam_beta1 = AdamOptions{}.beta1;
+  double adam_beta2 = AdamOptions{}.beta2;
+  double adam_epsilon = AdamOptions{}.eps;  ///< the reference code's (pfrl) value
 
   // Targets and loss.
   double gamma = 0.9;
@@ -46,12 +48,13 @@ struct AgentParameters {
   std::int64_t n_step = 1;
 
   // Prioritized replay (Schaul et al. 2016, proportional); read only by an agent with the
-  // PrioritizedReplay policy. Schaul et al.'s values for the proportional variant: α 0.6, β
-  // from 0.4 to 1 (there over the whole training, here over priority_beta_steps agent steps).
-  double priority_alpha = 0.6;            ///< P(j) ∝ p_j^α; 0 is uniform
-  double priority_beta = 0.4;             ///< importance-sampling exponent β at step 0
-  std::int64_t priority_beta_steps = 200'000;  ///< β reaches 1 at this agent step (0: β = 1 throughout)
-  double priority_epsilon = 1e-6;         ///< p = |δ| + ε: no transition is starved
+  // PrioritizedReplay policy. PriorityOptions' defaults, Schaul et al.'s values for the
+  // proportional variant: α 0.6, β from 0.4 to 1 (there over the whole training, here over
+  // priority_beta_steps agent steps).
+  double priority_alpha = PriorityOptions{}.alpha;                 ///< P(j) ∝ p_j^α; 0 is uniform
+  double priority_beta = PriorityOptions{}.beta;                   ///< importance-sampling exponent β at step 0
+  std::int64_t priority_beta_steps = PriorityOptions{}.beta_steps;  ///< β reaches 1 at this agent step (0: β = 1 throughout)
+  double priority_epsilon = PriorityOptions{}.epsilon;             ///< p = |δ| + ε: no transition is starved
 
   // Schedule, counted in agent steps (one act per environment step).
   std::int64_t update_interval = 10;
@@ -80,10 +83,8 @@ template <class Params, class Visitor>
 void for_each_field(Params& p, Visitor&& v) {
   using fields::IntRange;
   using fields::Range;
-  v.real("learning_rate", p.learning_rate, Range::positive());
-  v.real("adam_beta1", p.adam_beta1, Range{0.0, 1.0, false, true});
-  v.real("adam_beta2", p.adam_beta2, Range{0.0, 1.0, false, true});
-  v.real("adam_epsilon", p.adam_epsilon, Range::positive());
+  adam_fields(v, AdamKeys{"learning_rate", "adam_beta1", "adam_beta2", "adam_epsilon"}, p.learning_rate, p.adam_beta1,
+              p.adam_beta2, p.adam_epsilon);
   v.real("gamma", p.gamma, Range::unit());
   v.choice("loss", p.loss, loss_kind_names);
   v.real("huber_delta", p.huber_delta, Range::positive());
@@ -91,10 +92,8 @@ void for_each_field(Params& p, Visitor&& v) {
   v.integer("replay_capacity", p.replay_capacity, IntRange::at_least(2));  // a transition needs two states
   v.integer("replay_start_size", p.replay_start_size, IntRange::at_least(1));
   v.integer("n_step", p.n_step, IntRange{1, 100});
-  v.real("priority_alpha", p.priority_alpha, Range::unit());
-  v.real("priority_beta", p.priority_beta, Range::unit());
-  v.integer("priority_beta_steps", p.priority_beta_steps, IntRange::at_least(0));
-  v.real("priority_epsilon", p.priority_epsilon, Range{0.0, 1.0, true, false});
+  priority_fields(v, PriorityKeys{"priority_alpha", "priority_beta", "priority_beta_steps", "priority_epsilon"},
+                  p.priority_alpha, p.priority_beta, p.priority_beta_steps, p.priority_epsilon);
   v.integer("update_interval", p.update_interval, IntRange::at_least(1));
   v.integer("target_update_interval", p.target_update_interval, IntRange::at_least(1));
   v.real("target_update_tau", p.target_update_tau, Range{0.0, 1.0, true, false});
@@ -117,6 +116,36 @@ inline const AgentParameters& validate(const AgentParameters& p) {
   // replay_start_size > replay_capacity is allowed: observe() then never updates, for callers
   // that drive update() themselves (benchmarks). A training run refuses it (grl-train).
   return p;
+}
+
+class ValidParameters;
+inline ValidParameters validated(const AgentParameters& p);
+
+/// AgentParameters that validate() has accepted. The agent hands them to its parts
+/// (Exploration, the losses), which validate plain AgentParameters themselves: so the check
+/// runs once per agent. Made by validated(); refers to the parameters it was made from.
+class ValidParameters {
+ public:
+  operator const AgentParameters&() const { return p_; }
+  const AgentParameters& get() const { return p_; }
+  const AgentParameters* operator->() const { return &p_; }
+
+ private:
+  explicit ValidParameters(const AgentParameters& p) : p_(p) {}
+  friend ValidParameters validated(const AgentParameters& p);
+  const AgentParameters& p_;
+};
+
+/// validate(p) as ValidParameters.
+inline ValidParameters validated(const AgentParameters& p) { return ValidParameters(validate(p)); }
+
+/// Adam's options of the agent (the field table gives both their ranges).
+inline AdamOptions adam_options(const AgentParameters& p) {
+  return {p.learning_rate, p.adam_beta1, p.adam_beta2, p.adam_epsilon};
+}
+/// Prioritized replay's options of the agent.
+inline PriorityOptions priority_options(const AgentParameters& p) {
+  return {p.priority_alpha, p.priority_beta, p.priority_beta_steps, p.priority_epsilon};
 }
 
 /// The reference code's values where they differ from the paper (docs/semantics.md).

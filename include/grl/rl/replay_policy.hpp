@@ -8,6 +8,8 @@
 #include <grl/rl/parameters.hpp>
 
 #include <concepts>
+#include <span>
+#include <utility>
 
 namespace grl {
 
@@ -27,17 +29,14 @@ struct PrioritizedReplay {
   using sampler = PrioritizedSampler<N, F, Scalar>;
   template <int N, int F, class Scalar>
   static sampler<N, F, Scalar> make(const AgentParameters& p) {
-    PriorityOptions o;
-    o.alpha = p.priority_alpha;
-    o.beta = p.priority_beta;
-    o.beta_steps = p.priority_beta_steps;
-    o.epsilon = p.priority_epsilon;
-    return sampler<N, F, Scalar>(p.replay_capacity, o);
+    return sampler<N, F, Scalar>(p.replay_capacity, priority_options(p));
   }
 };
 
 /// A replay policy: a `name` (checkpoints record whether priorities are kept) and a sampler
-/// template built from the agent's parameters, with the interface of UniformSampler.
+/// template built from the agent's parameters, with the interface of UniformSampler: the
+/// agent draws a batch, asks the sampler for its importance weights (none: all 1) and hands
+/// back each transition's TD error (update_priorities), whatever the policy.
 template <class R>
 concept ReplayPolicy = requires(const AgentParameters& p, typename R::template sampler<2, 2, float>& s,
                                 const ReplayBuffer<2, 2, float>& buffer, Rng& rng, ReplaySample<2, 2, float>& out) {
@@ -46,6 +45,7 @@ concept ReplayPolicy = requires(const AgentParameters& p, typename R::template s
   { R::template sampler<2, 2, float>::prioritized } -> std::convertible_to<bool>;
   s.after_push(buffer);
   s.draw(buffer, rng, out, std::int64_t{0});
+  { std::as_const(s).weights(out, 1) } -> std::convertible_to<std::span<const float>>;
   s.update_priorities(std::span<const std::int64_t>{}, std::span<const double>{});
   s.clear();
 };

@@ -85,7 +85,8 @@ struct SquaredLoss {
 struct HuberLoss {
   double delta = 1.0;
   HuberLoss() = default;
-  explicit HuberLoss(const AgentParameters& p) : delta(validate(p).huber_delta) {}
+  explicit HuberLoss(const AgentParameters& p) : HuberLoss(validated(p)) {}
+  explicit HuberLoss(const ValidParameters& p) : delta(p->huber_delta) {}
   template <class S> S value(S d) const {
     const S k = static_cast<S>(delta);
     const S a = std::abs(d);
@@ -104,6 +105,8 @@ struct ConfiguredLoss {
   ConfiguredLoss() = default;
   explicit ConfiguredLoss(const AgentParameters& p)
       : kind(p.loss), huber(p.loss == LossKind::huber ? HuberLoss(p) : HuberLoss()) {}
+  explicit ConfiguredLoss(const ValidParameters& p)
+      : kind(p->loss), huber(p->loss == LossKind::huber ? HuberLoss(p) : HuberLoss()) {}
   template <class S> S value(S d) const {
     return kind == LossKind::huber ? huber.value(d) : SquaredLoss().value(d);
   }
