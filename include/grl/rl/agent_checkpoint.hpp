@@ -1,7 +1,10 @@
 #pragma once
 // An Agent's state as checkpoint sections, and checkpoint files of it. Sections: "agent"
 // (target rule, scalar size, counters), "online", "target", "adam", "rng", and "replay" when
-// asked for, with "priorities" beside it for an agent with prioritized replay.
+// asked for, with "priorities" beside it for an agent with prioritized replay. "online" and
+// "target" hold the network's flat parameter vector, whose layout its parameter walk names
+// (GraphQNetwork::for_each_parameter: each block's name, shape and offset); "adam" holds
+// Adam's two moments in that layout, one after the other.
 // Hyper-parameters are not stored: they are the run's configuration, so load into an agent
 // built with the same AgentParameters (the seed may differ: the random stream comes from the
 // file).
@@ -27,14 +30,7 @@ struct AgentPersistence {
     auto& meta = w.section("agent");
     meta.put_string(A::target_rule::name);
     meta.put<std::uint32_t>(sizeof(S));
-    meta.put<std::int64_t>(a.steps_);
-    meta.put<std::int64_t>(a.updates_);
-    meta.put<std::int64_t>(a.episode_steps_);
-    meta.put<std::int64_t>(a.episode_updates_);
-    meta.put<std::int64_t>(a.q_count_);
-    meta.put<double>(a.episode_reward_);
-    meta.put<double>(a.loss_sum_);
-    meta.put<double>(a.q_sum_);
+    AgentCounters::for_each(a.counters_, [&](const char*, const auto& counter) { meta.put(counter); });
     meta.put<std::int64_t>(static_cast<std::int64_t>(a.adam_.step_count()));
     w.section("online").put_span(std::span<const S>(a.online_.parameters()));
     w.section("target").put_span(std::span<const S>(a.target_.parameters()));
@@ -50,7 +46,10 @@ struct AgentPersistence {
   static void read(const io::CheckpointReader& r, A& a) {
     using S = typename A::scalar_type;
     static_assert(std::is_trivially_copyable_v<Rng>, "the random stream is checkpointed as its bytes");
-    r.require_shape(a.shape_signature());
+    if constexpr (requires { a.online_.shape_elements(); })
+      r.require_shape(a.shape_signature(), a.online_.shape_elements());
+    else
+      r.require_shape(a.shape_signature());
     auto meta = r.section("agent");
     const auto rule = meta.get_string("target rule", 64);
     if (rule != A::target_rule::name) {
@@ -62,18 +61,14 @@ struct AgentPersistence {
       throw io::CheckpointError(r.what() + ": scalars of " + std::to_string(scalar_size) +
                                 " bytes, this network uses " + std::to_string(sizeof(S)));
     }
-    const auto steps = meta.get<std::int64_t>("steps");
-    const auto updates = meta.get<std::int64_t>("updates");
-    const auto episode_steps = meta.get<std::int64_t>("episode steps");
-    const auto episode_updates = meta.get<std::int64_t>("episode updates");
-    const auto q_count = meta.get<std::int64_t>("q count");
-    const auto episode_reward = meta.get<double>("episode reward");
-    const auto loss_sum = meta.get<double>("loss sum");
-    const auto q_sum = meta.get<double>("q sum");
+    AgentCounters counters;
+    AgentCounters::for_each(counters, [&]<class T>(const char* name, T& counter) { counter = meta.get<T>(name); });
     const auto adam_steps = meta.get<std::int64_t>("adam steps");
-    if (steps < 0 || updates < 0 || adam_steps < 0 || episode_steps < 0 || episode_updates < 0 || q_count < 0) {
-      throw io::CheckpointError(r.what() + ": negative counters (steps " + std::to_string(steps) + ", updates " +
-                                std::to_string(updates) + ")");
+    const AgentCounters& c = counters;
+    if (c.steps < 0 || c.updates < 0 || adam_steps < 0 || c.episode_steps < 0 || c.episode_updates < 0 ||
+        c.q_count < 0) {
+      throw io::CheckpointError(r.what() + ": negative counters (steps " + std::to_string(c.steps) + ", updates " +
+                                std::to_string(c.updates) + ")");
     }
     // Everything is read into temporaries first: on an error the agent keeps its state
     // (except the replay, which a damaged section leaves empty).
@@ -119,14 +114,7 @@ struct AgentPersistence {
     std::copy(adam.begin(), adam.end(), a.adam_.state().begin());
     a.adam_.set_step_count(adam_steps);
     a.rng_ = rng;
-    a.steps_ = steps;
-    a.updates_ = updates;
-    a.episode_steps_ = episode_steps;
-    a.episode_updates_ = episode_updates;
-    a.q_count_ = q_count;
-    a.episode_reward_ = episode_reward;
-    a.loss_sum_ = loss_sum;
-    a.q_sum_ = q_sum;
+    a.counters_ = counters;
   }
 };
 
