@@ -10,6 +10,7 @@
 #include "export_npz.hpp"
 #include "gui.hpp"
 #include "run.hpp"
+#include "run_lock.hpp"
 
 #include <grl/io/binary.hpp>
 #include <grl/replay/replay_buffer.hpp>
@@ -220,8 +221,19 @@ int main(int argc, char** argv) {
     return 0;
   }
   try {
+    // One writer per --out, held to the end. An --eval whose --out is its checkpoint's run is
+    // refused by run_eval without touching that run, lock file included.
+    std::optional<RunLock> lock;
+    std::error_code ec;
+    if (!eval || eval_checkpoint.empty() ||
+        !std::filesystem::equivalent(std::filesystem::absolute(opts.out),
+                                     std::filesystem::absolute(eval_checkpoint).parent_path(), ec))
+      lock.emplace(opts.out);
     if (eval) return run_eval(cfg, opts, eval_checkpoint);
     return run(cfg, opts);
+  } catch (const RunLocked& e) {
+    std::cerr << "grl-train: " << e.what() << "\n";
+    return 2;
   } catch (const grl::io::CheckpointError& e) {
     std::cerr << "\ngrl-train: " << e.what() << "\n";
     return 3;

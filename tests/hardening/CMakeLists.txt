@@ -17,6 +17,14 @@ if(TARGET grl-train)
   target_compile_definitions(hardening_train PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>")
   add_dependencies(hardening_train grl-train)
 
+  # grl-train's handling of concurrent writers, inputs SUMO cannot take and its own outputs.
+  foreach(_suite run_lock)
+    grl_add_doctest(hardening_${_suite} SOURCES test_${_suite}.cpp LABELS "hardening;sumo")
+    target_include_directories(hardening_${_suite} PRIVATE ${PROJECT_SOURCE_DIR}/tests/train)
+    target_compile_definitions(hardening_${_suite} PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>")
+    add_dependencies(hardening_${_suite} grl-train)
+  endforeach()
+
   # The config fuzzer's findings in apps/grl-train/config.hpp (docs/reliability.md).
   grl_add_doctest(hardening_config_findings SOURCES test_config_findings.cpp LABELS hardening)
   target_include_directories(hardening_config_findings PRIVATE ${PROJECT_SOURCE_DIR}/tests/train)

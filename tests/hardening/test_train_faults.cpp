@@ -3,23 +3,18 @@
 // simulator failure in the middle of a run.
 
 #include "run_program.hpp"
+#include "spawn_grl_train.hpp"
 #include "tamper_routes.hpp"
 
 #include <doctest/doctest.h>
 
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <stdlib.h>
 #include <sys/wait.h>
 
-#include <chrono>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
-
-extern char** environ;
 
 namespace {
 
@@ -52,29 +47,6 @@ std::string tiny_run_config(const fs::path& work_dir) {
   std::string c = small_config(work_dir);
   c.replace(c.find("\"episodes\": 2"), 13, "\"episodes\": 1");
   return c;
-}
-
-/// Starts grl-train with `args` (argv[0] first), its stdout and stderr going to `log`.
-pid_t spawn_grl_train(std::vector<std::string> args, const fs::path& log) {
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t io;
-  posix_spawn_file_actions_init(&io);
-  posix_spawn_file_actions_addopen(&io, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&io, 1, 2);
-  pid_t pid = 0;
-  const int rc = ::posix_spawn(&pid, GRL_TRAIN_EXE, &io, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&io);
-  REQUIRE(rc == 0);
-  return pid;
-}
-
-/// Waits (at most 60 s) until `csv` holds `rows` data rows.
-void wait_for_rows(const fs::path& csv, std::size_t rows) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (lines_of(slurp(csv)).size() < rows + 1 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
 }
 
 /// Runs 8 episodes (a checkpoint after each), sends `sig` once two are logged, resumes, and

@@ -19,10 +19,10 @@ extern char** environ;
 
 namespace grl::sumo {
 
-/// Runs `program args...` (PATH lookup), stdout and stderr to `log`. Throws std::runtime_error
-/// when the program cannot be started or exits non-zero; the message quotes the log's end.
-inline void run_program(const std::string& program, const std::vector<std::string>& args,
-                        const std::filesystem::path& log) {
+/// Starts `program args...` (PATH lookup) with stdout and stderr going to `log`; returns its
+/// pid, or throws std::runtime_error naming the program (and `hint` when it is not found).
+inline pid_t spawn_logged(const std::string& program, const std::vector<std::string>& args,
+                          const std::filesystem::path& log, const std::string& hint = {}) {
   std::vector<char*> argv;
   std::vector<std::string> storage;
   storage.reserve(args.size() + 1);
@@ -40,10 +40,18 @@ inline void run_program(const std::string& program, const std::vector<std::strin
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) {
     throw std::runtime_error("grl::sumo: cannot run '" + program + "': " + std::strerror(rc) +
-                             (rc == ENOENT ? " (not on PATH? install SUMO, e.g. apt-get install sumo, "
-                                             "or set RampScenarioConfig::netconvert)"
-                                           : ""));
+                             (rc == ENOENT && !hint.empty() ? " (" + hint + ")" : std::string()));
   }
+  return pid;
+}
+
+/// Runs `program args...` (PATH lookup), stdout and stderr to `log`. Throws std::runtime_error
+/// when the program cannot be started or exits non-zero; the message quotes the log's end.
+inline void run_program(const std::string& program, const std::vector<std::string>& args,
+                        const std::filesystem::path& log) {
+  const pid_t pid = spawn_logged(program, args, log,
+                                 "not on PATH? install SUMO, e.g. apt-get install sumo, or set "
+                                 "RampScenarioConfig::netconvert");
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) {
