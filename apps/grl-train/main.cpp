@@ -174,6 +174,12 @@ int main(int argc, char** argv) {
           file = read_config_file(run_config.string());
           if (file->is_object() && file->contains("scenario") && (*file)["scenario"].is_object())
             (*file)["scenario"].erase("work_dir");  // the evaluation simulates in its own --out
+        } else if (config_file.empty()) {
+          // The presets' defaults would evaluate another configuration than the one trained.
+          throw ConfigError("eval", "--eval '" + eval_checkpoint + "': its run's configuration " +
+                                        run_config.string() +
+                                        " does not exist; give the configuration the checkpoint was trained "
+                                        "with by --config FILE");
         }
       }
       if (*o_mode) {
