@@ -11,6 +11,7 @@
 #include <grl/sumo/backend.hpp>
 
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -35,15 +36,30 @@ struct RunOptions {
   std::vector<std::string> argv;
 };
 
+/// Data rows of a CSV log (its lines after the header); 0 when it does not exist.
+inline std::size_t logged_rows(const std::filesystem::path& csv) {
+  std::ifstream in(csv);
+  std::size_t lines = 0;
+  for (std::string line; std::getline(in, line);) lines += line.empty() ? 0 : 1;
+  return lines > 0 ? lines - 1 : 0;
+}
+
 /// A new run: refuses to overwrite another run's results unless --force, then writes
-/// config.json and meta.json. Called only after the configuration was validated.
+/// config.json and meta.json. Called only after the configuration was validated. An attempt
+/// that logged no episode (e.g. SUMO refused the scenario) holds nothing to lose: it is
+/// started again without --force.
 inline void prepare_new_run(const TrainConfig& cfg, const RunOptions& opts, int num_av,
                             const std::string& sumo_version) {
   namespace fs = std::filesystem;
-  for (const char* log : {"train.csv", "test.csv"})
-    if (fs::exists(opts.out / log) && !opts.force)
-      throw UsageError("'" + opts.out.string() + "' already holds a run (" + log + "); use --resume " +
-                       (opts.out / checkpoint_name).string() + " to continue it, another --out, or --force to start afresh");
+  const fs::path checkpoint = opts.out / checkpoint_name;
+  for (const char* log : {"train.csv", "test.csv"}) {
+    const std::size_t rows = logged_rows(opts.out / log);
+    if (opts.force || (rows == 0 && !fs::exists(checkpoint))) continue;
+    throw UsageError("'" + opts.out.string() + "' already holds a run (" + log + ": " + std::to_string(rows) +
+                     " episodes); " +
+                     (fs::exists(checkpoint) ? "use --resume " + checkpoint.string() + " to continue it, " : "") +
+                     "choose another --out, or use --force to start afresh");
+  }
   fs::create_directories(opts.out);
   // A previous run's files must not outlive it: a checkpoint left here would be resumed
   // (by scripts/sweep) against this run's logs.

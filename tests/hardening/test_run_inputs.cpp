@@ -21,6 +21,14 @@ std::string config_in_run_dir() {
              "scenario": {"horizon": 200, "warmup_steps": 20}})";
 }
 
+/// A greedy episode of the rule baseline into `out` with `extra` flags.
+Outcome rule_eval(const fs::path& config, const fs::path& out, std::vector<std::string> extra = {}) {
+  std::vector<std::string> args{"--config", config.string(), "--algo", "rule", "--eval", "--episodes", "1",
+                                "--out", out.string(), "--quiet"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return run_grl_train(args);
+}
+
 }  // namespace
 
 TEST_CASE("--eval of a checkpoint without its run's config.json exits 2, with --config it evaluates") {
@@ -42,4 +50,48 @@ TEST_CASE("--eval of a checkpoint without its run's config.json exits 2, with --
                                        (dir / "e2").string(), "--quiet"});
   CHECK_MESSAGE(given.status == 0, given.output);
   CHECK(rows_without_wall(dir / "e2" / "test.csv") == rows_without_wall(dir / "run" / "test.csv"));
+}
+
+TEST_CASE("scenario.sumo_options that grl sets or that stall SUMO exit 2 naming the option and why") {
+  const fs::path dir = fresh_dir("sumo_options_refused");
+  write_text(dir / "config.json", config_in_run_dir());
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {R"(["--step-length", "0.5"])", "scenario.step_length"},
+      {R"(["--remote-port", "5"])", "wait for a TraCI client"},
+      {R"(["--collision.action", "explode"])", "collision.action warn"},
+      {R"(["--end=100"])", "scenario.horizon"},
+      {R"(["-n", "other.net.xml"])", "generates the network"},
+      {R"(["--fcd-output", "f.xml", "--save-configuration", "x.cfg"])", "exit instead of simulating"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto& [options, why] = cases[i];
+    CAPTURE(options);
+    const fs::path out = dir / ("out" + std::to_string(i));
+    const Outcome r = rule_eval(dir / "config.json", out, {"--set", "scenario.sumo_options=" + options});
+    CAPTURE(r.output);
+    CHECK(r.status == 2);
+    CHECK(r.output.find("key 'scenario.sumo_options[") != std::string::npos);
+    CHECK(r.output.find(why) != std::string::npos);
+    CHECK_FALSE(fs::exists(out));
+  }
+}
+
+TEST_CASE("an error SUMO reports at load fails the run with exit 1, and the retry needs no --force") {
+  const fs::path dir = fresh_dir("sumo_load_error");
+  write_text(dir / "config.json", config_in_run_dir());
+  const fs::path out = dir / "eval";
+  // SUMO refuses the value (libsumo throws), or only prints "Error:" and goes on.
+  for (const char* options : {R"(["--collision.stoptime", "abc"])",
+                              R"(["--device.ssm.probability", "1", "--device.ssm.measures", "bogus"])"}) {
+    CAPTURE(options);
+    const Outcome r = rule_eval(dir / "config.json", out, {"--set", std::string("scenario.sumo_options=") + options});
+    CAPTURE(r.output);
+    CHECK(r.status == 1);
+    CHECK(r.output.find("grl::sumo:") != std::string::npos);
+    CHECK_FALSE(fs::exists(out / "done"));
+  }
+  CHECK(lines_of(slurp(out / "test.csv")).size() == 1);  // the failed attempt: a header only
+  const Outcome retry = rule_eval(dir / "config.json", out);
+  CHECK_MESSAGE(retry.status == 0, retry.output);
+  CHECK(lines_of(slurp(out / "test.csv")).size() == 2);
 }

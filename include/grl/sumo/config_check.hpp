@@ -25,11 +25,9 @@ inline void validate(const RampScenarioConfig& c) {
                "a directory path without ',' (SUMO and netconvert read their file options as comma-separated lists)");
   }
   for (std::size_t i = 0; i < c.sumo_options.size(); ++i) {
-    for (auto reserved : reserved_sumo_options) {
-      if (c.sumo_options[i] == reserved) {
-        check.fail("sumo_options[" + std::to_string(i) + "]", "\"" + c.sumo_options[i] + "\"",
-                   "an option grl does not set itself (it sets -c, --seed and --xml-validation at every load)");
-      }
+    if (const auto why = refused_sumo_option(c.sumo_options[i]); !why.empty()) {
+      check.fail("sumo_options[" + std::to_string(i) + "]", "\"" + c.sumo_options[i] + "\"",
+                 "another option (" + std::string(why) + ")");
     }
   }
 }

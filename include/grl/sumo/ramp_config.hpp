@@ -70,8 +70,9 @@ struct RampScenarioConfig {
   int hv_lane_change_mode = 513;        ///< reference HVs: FLOW's only_strategic_safe
   int av_rule_lane_change_mode = 1617;  ///< rule-based AVs: FLOW's no_cooperative_safe (LC2013)
 
-  /// More options for SUMO at every episode's load, e.g. {"--collision.action", "warn"} or
-  /// {"--fcd-output", "fcd.xml"}. The options grl sets itself are refused (validate()).
+  /// More options for SUMO at every episode's load, e.g. {"--fcd-output", "fcd.xml"} or
+  /// {"--collision.stoptime", "5"}. The options grl sets itself and those that make SUMO
+  /// wait or stop are refused (refused_sumo_options, validate()).
   std::vector<std::string> sumo_options{};
 
   ControlMode mode = ControlMode::rl;
@@ -122,9 +123,63 @@ void for_each_field(C& c, Visitor&& v) {
   v.strings("sumo_options", c.sumo_options);
 }
 
-/// SUMO options that grl passes at every load and a configuration may not repeat.
-inline constexpr std::array<std::string_view, 6> reserved_sumo_options{
-    "-c", "--configuration-file", "--seed", "--xml-validation", "-b", "--begin"};
+/// A SUMO option a configuration may not give in sumo_options, and why.
+struct RefusedSumoOption {
+  std::string_view name;
+  std::string_view why;
+};
+
+/// The options grl sets itself (in ramp.sumocfg or at every load) and those that make SUMO
+/// wait, stop or count differently from what grl reads. SUMO's short names and synonyms too.
+inline constexpr std::array<RefusedSumoOption, 38> refused_sumo_options{{
+    {"-c", "grl loads its own generated ramp.sumocfg"},
+    {"--configuration-file", "grl loads its own generated ramp.sumocfg"},
+    {"-n", "grl generates the network from the scenario's geometry keys"},
+    {"--net-file", "grl generates the network from the scenario's geometry keys"},
+    {"--net", "grl generates the network from the scenario's geometry keys"},
+    {"-r", "grl generates the routes from the scenario's speeds and inflows"},
+    {"--route-files", "grl generates the routes from the scenario's speeds and inflows"},
+    {"--routes", "grl generates the routes from the scenario's speeds and inflows"},
+    {"-b", "grl starts every episode at time 0"},
+    {"--begin", "grl starts every episode at time 0"},
+    {"-e", "an episode ends by scenario.horizon; SUMO ending first would fail the run"},
+    {"--end", "an episode ends by scenario.horizon; SUMO ending first would fail the run"},
+    {"--step-length", "grl sets it from scenario.step_length"},
+    {"--seed", "grl seeds every episode from the run's seed (--seed)"},
+    {"--random", "grl seeds every episode from the run's seed (--seed)"},
+    {"-X", "grl loads with --xml-validation never"},
+    {"--xml-validation", "grl loads with --xml-validation never"},
+    {"--collision.action", "grl counts collisions with collision.action warn"},
+    {"--collision.check-junctions", "grl counts collisions with junction checks on"},
+    {"--time-to-teleport", "grl disables teleports (a teleported vehicle would leave its slot)"},
+    {"--no-step-log", "grl sets it in ramp.sumocfg"},
+    {"-W", "grl sets it in ramp.sumocfg"},
+    {"--no-warnings", "grl sets it in ramp.sumocfg"},
+    {"--duration-log.disable", "grl sets it in ramp.sumocfg"},
+    {"--remote-port", "SUMO would wait for a TraCI client and the run hang"},
+    {"--num-clients", "SUMO would wait for more TraCI clients and the run hang"},
+    {"-C", "SUMO would save its configuration and exit instead of simulating"},
+    {"--save-configuration", "SUMO would save its configuration and exit instead of simulating"},
+    {"--save-template", "SUMO would save a template and exit instead of simulating"},
+    {"--save-schema", "SUMO would save its schema and exit instead of simulating"},
+    {"-?", "SUMO would print its help and exit instead of simulating"},
+    {"--help", "SUMO would print its help and exit instead of simulating"},
+    {"-V", "SUMO would print its version and exit instead of simulating"},
+    {"--version", "SUMO would print its version and exit instead of simulating"},
+    {"-S", "grl starts sumo-gui with --start"},
+    {"--start", "grl starts sumo-gui with --start"},
+    {"-Q", "grl starts sumo-gui with --quit-on-end"},
+    {"--quit-on-end", "grl starts sumo-gui with --quit-on-end"},
+}};
+
+/// Why `option` (one element of sumo_options; "--name=value" counts as "--name") may not be
+/// given, or "" when it may.
+inline std::string_view refused_sumo_option(std::string_view option) {
+  const std::string_view name = option.substr(0, option.find('='));
+  for (const auto& r : refused_sumo_options)
+    if (r.name == name) return r.why;
+  return {};
+}
 
 /// The `paper` preset (the default).
 inline RampScenarioConfig paper_preset() { return RampScenarioConfig{}; }

@@ -9,6 +9,7 @@
 #include <grl/graph/observation.hpp>
 #include <grl/sumo/backend.hpp>
 #include <grl/sumo/config_check.hpp>
+#include <grl/sumo/load_errors.hpp>
 #include <grl/sumo/metrics.hpp>
 #include <grl/sumo/observation_builder.hpp>
 #include <grl/sumo/ramp_config.hpp>
@@ -19,7 +20,11 @@
 #include <grl/sumo/slot_table.hpp>
 #include <grl/sumo/vehicle_tracker.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <filesystem>
+#include <optional>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -70,6 +75,10 @@ class RampEnvironment {
       : config_(std::move(config)), session_(simulator) {
     validate(config_);
     files_ = prepare_scenario_files(config_, ScenarioCounts{num_hv, Sizes::num_av_per_ramp, num_lanes});
+    // One log per process: runs of the same scenario share its directory.
+    const auto dir = files_.sumocfg.parent_path();
+    const std::string pid = std::to_string(::getpid());
+    errors_log_ = dir / ("sumo-stderr-" + pid + ".log");
   }
 
   /// Starts (or reloads) an episode with SUMO seed `seed`, runs the warm-up without actions
@@ -80,6 +89,9 @@ class RampEnvironment {
                                   "--xml-validation", "never"};
     args.insert(args.end(), config_.sumo_options.begin(), config_.sumo_options.end());
     args.insert(args.end(), episode_options_.begin(), episode_options_.end());
+    // libsumo runs in this process: its stderr is ours (sumo-gui's goes to its own log).
+    std::optional<StderrCapture> capture;
+    if (!session_.options().gui) capture.emplace(errors_log_);
     session_.load(args);
     try {
       tracker_.read_geometry(files_.network.string());
@@ -92,6 +104,15 @@ class RampEnvironment {
     } catch (const std::exception& e) {
       started_ = false;
       throw std::runtime_error(context("reset") + e.what());
+    }
+    // Some faults (an option value SUMO does not know, a device it cannot build) SUMO only
+    // prints and goes on: the load and the warm-up are checked for them.
+    if (const std::string errors = capture ? capture->finish() : std::string(); !errors.empty()) {
+      started_ = false;
+      std::string line = session_.binary();
+      for (const auto& a : args) line += " " + a;
+      throw std::runtime_error("grl::sumo: SUMO reported errors loading the scenario (" + line + ") or in its " +
+                               std::to_string(config_.warmup_steps) + " warm-up steps: " + errors);
     }
     build_observation(tracker_.slots(), config_, obs_);
     terms_ = RewardTerms{};
@@ -262,6 +283,7 @@ class RampEnvironment {
   RampScenarioConfig config_;
   SumoSession<Backend> session_;  // claimed before any file work, released last
   ScenarioFiles files_;
+  std::filesystem::path errors_log_;  ///< SUMO's stderr during load and warm-up
   tracker_type tracker_;
   observation_type obs_{};
   RewardTerms terms_{};
