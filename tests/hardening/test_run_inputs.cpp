@@ -95,3 +95,40 @@ TEST_CASE("an error SUMO reports at load fails the run with exit 1, and the retr
   CHECK_MESSAGE(retry.status == 0, retry.output);
   CHECK(lines_of(slurp(out / "test.csv")).size() == 2);
 }
+
+TEST_CASE("an --out with & < \" and ' runs: grl escapes the paths it writes into SUMO's XML") {
+  const fs::path dir = fresh_dir("xml_paths");
+  write_text(dir / "config.json", config_in_run_dir());
+  const fs::path out = dir / "a&b<c\"d'e";
+  const Outcome r = rule_eval(dir / "config.json", out);
+  CHECK_MESSAGE(r.status == 0, r.output);
+  CHECK(lines_of(slurp(out / "test.csv")).size() == 2);
+}
+
+TEST_CASE("scenario values beyond what the road can carry exit 2 with the range, every preset's values pass") {
+  const fs::path dir = fresh_dir("scenario_ranges");
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"scenario.hv_inflow=5", "expected a number in [0.01, 1.5]"},
+      {"scenario.hv_inflow=1e306", "expected a number in [0.01, 1.5]"},
+      {"scenario.hv_inflow=1e-300", "expected a number in [0.01, 1.5]"},
+      {"scenario.av_inflow=0.7", "hv_inflow + 2 av_inflow"},
+      {"scenario.hv_max_speed=1000", "expected a number in [1, 70]"},
+      {"scenario.ramp_length=1e9", "expected a number in [10, 10000]"},
+      {"scenario.step_length=1e-9", "expected a number in [0.001, 10]"},
+  };
+  for (const auto& [set, says] : cases) {
+    CAPTURE(set);
+    const Outcome r = run_grl_train({"--set", set, "--out", (dir / "out").string(), "--print-config"});
+    CAPTURE(r.output);
+    CHECK(r.status == 2);
+    CHECK(r.output.find(says) != std::string::npos);
+    CHECK_FALSE(fs::exists(dir / "out"));
+  }
+  for (const char* preset : {"paper", "reference_code", "tuned"})
+    for (const char* algo : {"dqn", "d3qn", "rule"}) {
+      CAPTURE(preset);
+      CAPTURE(algo);
+      const Outcome r = run_grl_train({"--preset", preset, "--algo", algo, "--print-config"});
+      CHECK_MESSAGE(r.status == 0, r.output);
+    }
+}

@@ -262,11 +262,11 @@ TEST_CASE("out-of-range values are rejected with the value and the range") {
   check_rejected(R"({"scenario": {"warmup_steps": -1}})", "scenario.warmup_steps", "in [0, 1000000]");
   check_rejected(R"({"scenario": {"horizon": 0}})", "scenario.horizon", "in [1, ");
   check_rejected(R"({"scenario": {"lane_change_window": -2}})", "scenario.lane_change_window", "= -2");
-  check_rejected(R"({"scenario": {"step_length": 0}})", "scenario.step_length", "in (0, 10]");
-  check_rejected(R"({"scenario": {"hv_inflow": 0}})", "scenario.hv_inflow", "expected a number > 0");
-  check_rejected(R"({"scenario": {"sensing_range": -1}})", "scenario.sensing_range", ">= 0");
+  check_rejected(R"({"scenario": {"step_length": 0}})", "scenario.step_length", "in [0.001, 10]");
+  check_rejected(R"({"scenario": {"hv_inflow": 0}})", "scenario.hv_inflow", "expected a number in [0.01, 1.5]");
+  check_rejected(R"({"scenario": {"sensing_range": -1}})", "scenario.sensing_range", "in [0, 1000]");
   check_rejected(R"({"scenario": {"weights": {"collision": -0.8}}})", "scenario.weights.collision", ">= 0");
-  check_rejected(R"({"scenario": {"highway_length": 0}})", "scenario.highway_length", "> 0");
+  check_rejected(R"({"scenario": {"highway_length": 0}})", "scenario.highway_length", "in [50, 20000]");
   check_rejected(R"({"scenario": {"hv_lane_change_mode": 4096}})", "scenario.hv_lane_change_mode",
                  "in [0, 4095]");
   check_rejected(R"({"scenario": {"netconvert": ""}})", "scenario.netconvert", "program name");

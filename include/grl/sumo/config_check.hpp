@@ -20,6 +20,11 @@ inline void validate(const RampScenarioConfig& c) {
                "0 < first < second < highway_length (" + fields::format_number(c.highway_length) +
                    "): two ramps in driving order on the highway");
   }
+  if (const double total = c.hv_inflow + 2.0 * c.av_inflow; total > max_flow_inflow) {
+    check.fail("hv_inflow", fields::format_number(c.hv_inflow) + " (with av_inflow " + fields::format_number(c.av_inflow) + ")",
+               "hv_inflow + 2 av_inflow (the two AV flows) <= " + fields::format_number(max_flow_inflow) +
+                   " veh/s, the road's capacity (3 lanes x 1800 veh/h); here " + fields::format_number(total));
+  }
   if (c.work_dir.find(',') != std::string::npos) {
     check.fail("work_dir", "\"" + c.work_dir + "\"",
                "a directory path without ',' (SUMO and netconvert read their file options as comma-separated lists)");

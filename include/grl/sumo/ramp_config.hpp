@@ -81,6 +81,9 @@ struct RampScenarioConfig {
   std::string netconvert = "netconvert";  ///< program that builds the network (PATH lookup)
 };
 
+/// The most one flow or all of them together may insert (veh/s): 3 lanes × 1 800 veh/h.
+inline constexpr double max_flow_inflow = 1.5;
+
 /// The field table of RewardWeights (grl/core/fields.hpp): magnitudes, the reward applies the signs.
 template <class W, class Visitor>
   requires std::same_as<std::remove_const_t<W>, RewardWeights>
@@ -98,23 +101,25 @@ template <class C, class Visitor>
 void for_each_field(C& c, Visitor&& v) {
   using fields::IntRange;
   using fields::Range;
-  v.real("highway_length", c.highway_length, Range::positive());
+  // Physical ranges: a road SUMO can build and a flow it can insert on the paper's 3 lanes
+  // (1 800 veh/h a lane, so at most 1.5 veh/s per flow; together: validate()).
+  v.real("highway_length", c.highway_length, Range{50.0, 20'000.0});  // m
   v.pair("ramp_positions", c.ramp_positions, Range::finite());  // 0 < first < second < length: validate()
-  v.real("ramp_length", c.ramp_length, Range::positive());
-  v.real("highway_speed_limit", c.highway_speed_limit, Range::positive());
-  v.real("ramp_speed_limit", c.ramp_speed_limit, Range::positive());
-  v.real("hv_max_speed", c.hv_max_speed, Range::positive());
-  v.real("av_max_speed", c.av_max_speed, Range::positive());
-  v.real("hv_inflow", c.hv_inflow, Range::positive());
-  v.real("av_inflow", c.av_inflow, Range::positive());
-  v.real("sensing_range", c.sensing_range, Range::non_negative());
+  v.real("ramp_length", c.ramp_length, Range{10.0, 10'000.0});  // m
+  v.real("highway_speed_limit", c.highway_speed_limit, Range{1.0, 70.0});  // m/s
+  v.real("ramp_speed_limit", c.ramp_speed_limit, Range{1.0, 70.0});
+  v.real("hv_max_speed", c.hv_max_speed, Range{1.0, 70.0});
+  v.real("av_max_speed", c.av_max_speed, Range{1.0, 70.0});
+  v.real("hv_inflow", c.hv_inflow, Range{0.01, max_flow_inflow});  // veh/s
+  v.real("av_inflow", c.av_inflow, Range{0.01, max_flow_inflow});
+  v.real("sensing_range", c.sensing_range, Range{0.0, 1'000.0});  // m
   v.flag("hv_hv_edges", c.hv_hv_edges);
   v.nested("weights", c.weights);
   v.real("agent_exit_bonus", c.agent_exit_bonus, Range::non_negative());
   v.integer("lane_change_window", c.lane_change_window, IntRange{0, 1'000'000});
   v.integer("warmup_steps", c.warmup_steps, IntRange{0, 1'000'000});
   v.integer("horizon", c.horizon, IntRange{1, 100'000'000});
-  v.real("step_length", c.step_length, Range{0.0, 10.0, true, false});
+  v.real("step_length", c.step_length, Range{0.001, 10.0});  // s; SUMO's resolution is 1 ms
   v.integer("hv_lane_change_mode", c.hv_lane_change_mode, IntRange{0, 4095});  // SUMO bit fields
   v.integer("av_rule_lane_change_mode", c.av_rule_lane_change_mode, IntRange{0, 4095});
   v.integer("seed", c.seed, IntRange::at_least(0));

@@ -125,12 +125,29 @@ inline std::string routes_xml(const RampScenarioConfig& c, const ScenarioCounts&
   return s.str();
 }
 
+/// `text` as an XML attribute value: a path may hold any of & < > " '.
+inline std::string xml_escape(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char ch : text) {
+    switch (ch) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += ch;
+    }
+  }
+  return out;
+}
+
 inline std::string sumocfg_xml(const RampScenarioConfig& c, const std::filesystem::path& net,
                                const std::filesystem::path& routes) {
   std::ostringstream s;
   s << "<configuration>\n"
-    << "  <input>\n    <net-file value=\"" << net.string() << "\"/>\n"
-    << "    <route-files value=\"" << routes.string() << "\"/>\n  </input>\n"
+    << "  <input>\n    <net-file value=\"" << xml_escape(net.string()) << "\"/>\n"
+    << "    <route-files value=\"" << xml_escape(routes.string()) << "\"/>\n  </input>\n"
     << "  <time>\n    <begin value=\"0\"/>\n    <step-length value=\"" << num(c.step_length) << "\"/>\n  </time>\n"
     << "  <processing>\n    <time-to-teleport value=\"-1\"/>\n"
     << "    <collision.action value=\"warn\"/>\n"
