@@ -18,8 +18,13 @@
 
 int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "rl_safe";
+  constexpr const char* usage = "usage: grl-filter-probe [rl|rl_safe] [episodes] [first_seed]   (defaults: rl_safe 3 1000)\n";
+  if (mode == "--help" || mode == "-h") {
+    std::fputs(usage, stdout);
+    return 0;
+  }
   if (mode != "rl" && mode != "rl_safe") {
-    std::fprintf(stderr, "usage: grl-filter-probe [rl|rl_safe] [episodes] [first_seed]\n");
+    std::fputs(usage, stderr);
     return 2;
   }
   const int episodes = argc > 2 ? std::atoi(argv[2]) : 3;

@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
   CLI::App app{"grl-train: train and test a graph RL agent (or the rule-based baseline) on the "
                "SUMO ramp scenario, as in the paper"};
   std::string algo, preset, config_file, out_dir = "grl-train-out", resume;
-  std::uint64_t seed = 0;
+  std::int64_t seed = 0;  // signed: CLI11 would wrap -1 into an unsigned seed
   std::int64_t episodes = 0, test_episodes = 0, checkpoint_every = 50, stop_after = 0;
   bool print_config = false, quiet = false, force = false, trajectories = false, gui = false;
   std::string eval_checkpoint, eval_mode;
@@ -91,16 +91,15 @@ int main(int argc, char** argv) {
                  "Continue the run saved in this checkpoint (its directory's config.json is used)");
   app.add_option("--checkpoint-every", checkpoint_every,
                  "Write a checkpoint every N training episodes (and always at the end); 0: only at the end")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->capture_default_str();
   app.add_option("--stop-after", stop_after,
                  "Stop after N training episodes of this process, leaving a checkpoint to --resume "
-                 "(for time-limited job slots)")
-      ->check(CLI::PositiveNumber);
+                 "(for time-limited job slots)");
   auto* o_eval = app.add_option("--eval", eval_checkpoint,
                                 "Evaluate instead of training: greedy episodes (--episodes N, default the run's "
-                                "test_episodes) of this checkpoint, configured by its run's config.json, into a new "
-                                "--out; a baseline (--algo rule ...) needs no checkpoint")
+                                "test_episodes) of this checkpoint, configured by its run's config.json (or --config "
+                                "when the checkpoint has none beside it), into a new --out; a baseline (--algo rule "
+                                "...) needs no checkpoint")
                      ->expected(0, 1);
   auto* o_mode = app.add_option("--mode", eval_mode, "With --eval: control of the AVs (default the run's test_mode)")
                      ->check(CLI::IsMember(std::vector<std::string>(control_mode_names.begin(), control_mode_names.end())));
@@ -146,7 +145,14 @@ int main(int argc, char** argv) {
     ConfigOverrides flags;
     if (*o_algo) flags.algo = parse_algo(algo);
     if (*o_preset) flags.preset = preset;
-    if (*o_seed) flags.seed = seed;
+    // Checked here rather than by CLI11, whose ranges print DBL_MAX in full.
+    if (*o_seed && seed < 0) throw ConfigError("seed", "--seed " + std::to_string(seed) + ": expected an integer >= 0");
+    if (checkpoint_every < 0)
+      throw ConfigError("checkpoint_every",
+                        "--checkpoint-every " + std::to_string(checkpoint_every) + ": expected an integer >= 0");
+    if (app.get_option("--stop-after")->count() && stop_after < 1)
+      throw ConfigError("stop_after", "--stop-after " + std::to_string(stop_after) + ": expected an integer >= 1");
+    if (*o_seed) flags.seed = static_cast<std::uint64_t>(seed);
     if (*o_episodes) flags.episodes = episodes;
     if (*o_test) flags.test_episodes = test_episodes;
     std::optional<json> file;
@@ -188,6 +194,10 @@ int main(int argc, char** argv) {
       }
     }
     if (!resume.empty()) {
+      if (std::error_code ec; !std::filesystem::is_regular_file(resume, ec))
+        throw ConfigError("resume", "--resume '" + resume + "': " +
+                                        (std::filesystem::is_directory(resume, ec) ? "a directory, not a checkpoint file"
+                                                                                    : "no such checkpoint file"));
       // The run's own configuration, so a resumed run cannot silently become another one.
       opts.resume = resume;
       if (out_dir == "grl-train-out" && !app.get_option("--out")->count())

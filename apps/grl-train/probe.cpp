@@ -12,6 +12,8 @@
 
 #include <grl/io/checkpoint.hpp>
 
+#include <CLI/CLI.hpp>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -42,11 +44,19 @@ Obs one_av(const TrainConfig& cfg, int ramp, int lane, double x, double speed_sh
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::cerr << "usage: grl-probe RUN_DIR\n";
+  CLI::App app{"grl-probe: the greedy action and Q-values of a trained grl-train agent on one-AV graphs "
+               "of the ramp scenario"};
+  std::string run_dir;
+  app.add_option("RUN_DIR", run_dir, "A grl-train output directory (config.json and checkpoint.grl)")->required();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
     return 2;
   }
-  const std::filesystem::path dir = argv[1];
+  const std::filesystem::path dir = run_dir;
   TrainConfig cfg;
   try {
     std::ifstream in(dir / "config.json");

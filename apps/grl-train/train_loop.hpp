@@ -282,7 +282,10 @@ class TrainLoop {
 
   int stopped() {
     const int sig = detail::stop_signal;
-    progress_.note(sig ? "stopped by signal " + std::to_string(sig) + "; resume with --resume " +
+    // An evaluation has no checkpoint of its own: it is run again.
+    progress_.note(sig && evaluating_ ? "stopped by signal " + std::to_string(sig) +
+                                            "; the evaluation is incomplete, run it again with --force"
+                   : sig ? "stopped by signal " + std::to_string(sig) + "; resume with --resume " +
                              (out_ / checkpoint_name).string()
                        : "stopped after " + std::to_string(stop_after_) + " episodes (--stop-after); resume with --resume " +
                              (out_ / checkpoint_name).string());

@@ -18,12 +18,15 @@ if(TARGET grl-train)
   add_dependencies(hardening_train grl-train)
 
   # grl-train's handling of concurrent writers, inputs SUMO cannot take and its own outputs.
-  foreach(_suite run_lock run_inputs)
+  foreach(_suite run_lock run_inputs run_outputs)
     grl_add_doctest(hardening_${_suite} SOURCES test_${_suite}.cpp LABELS "hardening;sumo")
     target_include_directories(hardening_${_suite} PRIVATE ${PROJECT_SOURCE_DIR}/tests/train)
     target_compile_definitions(hardening_${_suite} PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>")
     add_dependencies(hardening_${_suite} grl-train)
   endforeach()
+  target_compile_definitions(hardening_run_inputs PRIVATE GRL_PROBE_EXE="$<TARGET_FILE:grl-probe>"
+                             GRL_FILTER_PROBE_EXE="$<TARGET_FILE:grl-filter-probe>")
+  add_dependencies(hardening_run_inputs grl-probe grl-filter-probe)
 
   # The config fuzzer's findings in apps/grl-train/config.hpp (docs/reliability.md).
   grl_add_doctest(hardening_config_findings SOURCES test_config_findings.cpp LABELS hardening)

@@ -132,3 +132,49 @@ TEST_CASE("scenario values beyond what the road can carry exit 2 with the range,
       CHECK_MESSAGE(r.status == 0, r.output);
     }
 }
+
+TEST_CASE("bad flags are reported as typed, hints name only files that exist, grl-probe has --help") {
+  const fs::path dir = fresh_dir("flag_messages");
+  const std::string out = (dir / "out").string();
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
+      {{"--seed", "-1"}, "--seed -1: expected an integer >= 0"},
+      {{"--stop-after", "0"}, "--stop-after 0: expected an integer >= 1"},
+      {{"--checkpoint-every", "-1"}, "--checkpoint-every -1: expected an integer >= 0"},
+  };
+  for (const auto& [args, says] : cases) {
+    std::vector<std::string> a = args;
+    a.insert(a.end(), {"--out", out});
+    const Outcome r = run_grl_train(a);
+    CAPTURE(r.output);
+    CHECK(r.status == 2);
+    CHECK(r.output.find(says) != std::string::npos);
+    CHECK(r.output.find("179769") == std::string::npos);  // no DBL_MAX
+  }
+  fs::create_directories(dir / "run" / "checkpoint.grl");
+  write_text(dir / "run" / "config.json", "{}");
+  const Outcome dir_resume = run_grl_train({"--resume", (dir / "run" / "checkpoint.grl").string()});
+  CAPTURE(dir_resume.output);
+  CHECK(dir_resume.status == 2);
+  CHECK(dir_resume.output.find("a directory, not a checkpoint file") != std::string::npos);
+
+  // A run killed before its first checkpoint: refused without --force, with no --resume hint.
+  const fs::path killed = dir / "killed";
+  write_text(dir / "config.json", config_in_run_dir());
+  fs::create_directories(killed);
+  write_text(killed / "train.csv", "episode,reward\n1,0.5\n");
+  const Outcome again = run_grl_train({"--config", (dir / "config.json").string(), "--out", killed.string()});
+  CAPTURE(again.output);
+  CHECK(again.status == 2);
+  CHECK(again.output.find("already holds a run (train.csv: 1 episodes)") != std::string::npos);
+  CHECK(again.output.find("--resume") == std::string::npos);
+  CHECK(again.output.find("--force") != std::string::npos);
+
+  const Outcome help = run_program(GRL_PROBE_EXE, {"--help"});
+  CHECK(help.status == 0);
+  CHECK(help.output.find("RUN_DIR") != std::string::npos);
+  CHECK(help.output.find("config.json") != std::string::npos);  // the positional's description
+  CHECK(help.output.find("--help/config.json") == std::string::npos);
+  const Outcome filter_help = run_program(GRL_FILTER_PROBE_EXE, {"--help"});
+  CHECK(filter_help.status == 0);
+  CHECK(filter_help.output.find("usage: grl-filter-probe") != std::string::npos);
+}
