@@ -224,7 +224,8 @@ int main(int argc, char** argv) {
     // The replay's real entry size: what replay_capacity will cost when the buffer is full.
     limits.bytes_per_transition =
         grl::ReplayBuffer<Environment::num_nodes, Environment::num_features, float>::bytes_per_transition;
-    cfg = make_config(file ? &*file : nullptr, flags, (opts.out / "sumo").string(), limits);
+    // work_dir is relative to --out (resolve_work_dir): config.json stays valid wherever the run goes.
+    cfg = make_config(file ? &*file : nullptr, flags, "sumo", limits);
     if (eval && eval_checkpoint.empty() && !is_baseline(cfg.algo))
       throw ConfigError("eval", "--algo " + std::string(to_string(cfg.algo)) +
                                     " learns: --eval needs its checkpoint (--eval CHECKPOINT)");

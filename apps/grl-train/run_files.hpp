@@ -34,6 +34,13 @@ inline std::string utc_now() {
   return buf;
 }
 
+/// Where a run's SUMO files go: scenario.work_dir as config.json stores it, relative to the run
+/// directory unless absolute, so a moved run (or one resumed from elsewhere) keeps them inside.
+inline std::string resolve_work_dir(const std::filesystem::path& out, const std::string& work_dir) {
+  const std::filesystem::path p(work_dir);
+  return p.is_absolute() ? work_dir : (out / p).string();
+}
+
 inline void write_text_atomic(const std::filesystem::path& path, const std::string& text) {
   io::write_file_atomic(path, std::string_view(text));
 }

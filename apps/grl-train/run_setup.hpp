@@ -44,6 +44,24 @@ inline std::size_t logged_rows(const std::filesystem::path& csv) {
   return lines > 0 ? lines - 1 : 0;
 }
 
+/// Removes what an earlier run left in `out`: its logs, checkpoint (and the temporary file of
+/// a checkpoint write it did not finish), `done` and trajectory folders. Only these: --force
+/// on a directory that also holds other things must not take them along.
+inline void clear_run_outputs(const std::filesystem::path& out) {
+  namespace fs = std::filesystem;
+  for (const char* f : {done_marker, checkpoint_name, "train.csv", "train.jsonl", "test.csv", "test.jsonl"})
+    fs::remove(out / f);
+  const std::string tmp_prefix = std::string(checkpoint_name) + ".tmp";
+  std::vector<fs::path> old;
+  for (const auto& e : fs::directory_iterator(out)) {
+    const std::string name = e.path().filename().string();
+    const bool trajectory = name.rfind("episode-", 0) == 0 && name.size() > 8 &&
+                            name.find_first_not_of("0123456789", 8) == std::string::npos && e.is_directory();
+    if (trajectory || name.rfind(tmp_prefix, 0) == 0) old.push_back(e.path());
+  }
+  for (const auto& p : old) fs::remove_all(p);
+}
+
 /// A new run: refuses to overwrite another run's results unless --force, then writes
 /// config.json and meta.json. Called only after the configuration was validated. An attempt
 /// that logged no episode (e.g. SUMO refused the scenario) holds nothing to lose: it is
@@ -63,8 +81,7 @@ inline void prepare_new_run(const TrainConfig& cfg, const RunOptions& opts, int 
   fs::create_directories(opts.out);
   // A previous run's files must not outlive it: a checkpoint left here would be resumed
   // (by scripts/sweep) against this run's logs.
-  for (const char* f : {done_marker, checkpoint_name, "train.csv", "train.jsonl", "test.csv", "test.jsonl"})
-    fs::remove(opts.out / f);
+  clear_run_outputs(opts.out);
   write_json_atomic(opts.out / "config.json", to_json(cfg));
   write_json_atomic(opts.out / "meta.json", make_meta(cfg, opts.argv, sumo_version, num_av));
 }

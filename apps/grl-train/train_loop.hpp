@@ -323,6 +323,7 @@ class TrainLoop {
   sumo::RampScenarioConfig scenario(sumo::ControlMode mode) const {
     sumo::RampScenarioConfig s = cfg_.scenario;
     s.mode = mode;
+    s.work_dir = resolve_work_dir(out_, s.work_dir);
     return s;
   }
 

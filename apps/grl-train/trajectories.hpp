@@ -3,12 +3,15 @@
 // output: one actions.csv row per present AV and agent step, with the action the policy
 // asked for, what became of it, and the lane before and after the step.
 //
-//   step,time,slot,vehicle,requested,applied,lane_before,lane_after
+//   step,time,slot,vehicle,requested,applied,lane_before,lane_after,outcome
 //   step: agent step from 1; time: the fcd.xml timestep (s) of the state the action was
-//   chosen in; requested:
-//   0 left, 1 straight, 2 right; applied: 0 when the safety filter (rl_safe) dropped the lane
-//   change, else 1 (a straight action, or a change that went to SUMO); lanes: 0 = rightmost,
-//   lane_after -1 when the vehicle left the highway in that step.
+//   chosen in; requested: 0 left, 1 straight, 2 right; applied: 0 when the safety filter
+//   (rl_safe) dropped the lane change, else 1; lanes: 0 = rightmost, lane_after -1 when the
+//   vehicle left the highway in that step; outcome: sent (the change went to SUMO), kept (no
+//   change to make: straight, or no lane beyond the road's edge) or blocked (dropped).
+//
+// The rows are the requests test.csv counts (actions_*, commands_blocked): an AV inside a
+// junction cannot act and has none, and neither has a baseline whose AVs SUMO steers.
 
 #include <grl/sumo/slot_table.hpp>
 
@@ -22,7 +25,7 @@ namespace grl::train {
 template <class Env>
 class ActionRecorder {
  public:
-  static constexpr const char* header = "step,time,slot,vehicle,requested,applied,lane_before,lane_after\n";
+  static constexpr const char* header = "step,time,slot,vehicle,requested,applied,lane_before,lane_after,outcome\n";
 
   void begin() {
     text_ = header;
@@ -48,11 +51,13 @@ class ActionRecorder {
     char line[160];
     for (int n = Env::num_hv; n < Env::num_nodes; ++n) {
       const auto s = static_cast<std::size_t>(n);
-      if (!present_[s]) continue;
-      const int applied = slots.command[s] == sumo::CommandStatus::dropped ? 0 : 1;
+      const auto command = slots.command[s];
+      if (!present_[s] || command == sumo::CommandStatus::none) continue;
+      const bool dropped = command == sumo::CommandStatus::dropped;
+      const char* outcome = dropped ? "blocked" : command == sumo::CommandStatus::sent ? "sent" : "kept";
       const int lane_after = slots.present(n) ? slots.lane[s] : -1;
-      std::snprintf(line, sizeof line, "%lld,%.2f,%d,%s,%d,%d,%d,%d\n", static_cast<long long>(step_), time_, n,
-                    env.vehicle_id(n).c_str(), requested_[s], applied, lane_before_[s], lane_after);
+      std::snprintf(line, sizeof line, "%lld,%.2f,%d,%s,%d,%d,%d,%d,%s\n", static_cast<long long>(step_), time_, n,
+                    env.vehicle_id(n).c_str(), requested_[s], dropped ? 0 : 1, lane_before_[s], lane_after, outcome);
       text_ += line;
     }
   }

@@ -71,7 +71,8 @@ TEST_CASE("--eval of a checkpoint gives the run's test rows in a new directory a
   CHECK(rows == rows_without_wall(run / "test.csv"));
   const auto config = nlohmann::json::parse(slurp(dir / "eval" / "config.json"));
   CHECK(config.at("algo") == "d3qn");
-  CHECK(config.at("scenario").at("work_dir") == (dir / "eval" / "sumo").string());
+  CHECK(config.at("scenario").at("work_dir") == "sumo");  // relative to the evaluation's --out
+  CHECK(fs::exists(dir / "eval" / "sumo"));
   const auto meta = nlohmann::json::parse(slurp(dir / "eval" / "meta.json"));
   CHECK(meta.at("evaluates") == fs::absolute(run / "checkpoint.grl").string());
 
@@ -90,7 +91,7 @@ TEST_CASE("--eval of a checkpoint gives the run's test rows in a new directory a
   }
 }
 
-TEST_CASE("--trajectories writes SUMO's FCD output and the actions of every present AV per step") {
+TEST_CASE("--trajectories writes SUMO's FCD output and the actions of every AV that could act, per step") {
   const fs::path dir = fresh_dir("eval_trajectories");
   write_text(dir / "config.json", small_config(dir / "sumo"));
   const Outcome r = run_grl_train({"--config", (dir / "config.json").string(), "--algo", "always_right", "--eval",
@@ -105,13 +106,13 @@ TEST_CASE("--trajectories writes SUMO's FCD output and the actions of every pres
     CHECK(fcd.find("id=\"av_") != std::string::npos);
     const auto lines = lines_of(slurp(ep / "actions.csv"));
     REQUIRE(lines.size() > 1);
-    CHECK(lines[0] == "step,time,slot,vehicle,requested,applied,lane_before,lane_after");
+    CHECK(lines[0] == "step,time,slot,vehicle,requested,applied,lane_before,lane_after,outcome");
     const auto test = split(lines_of(slurp(dir / "eval" / "test.csv")).at(static_cast<std::size_t>(e)));
     long dropped = 0, last_step = 0, on_normal_lanes = 0;
     const auto lanes = fcd_lanes(fcd);
     for (std::size_t i = 1; i < lines.size(); ++i) {
       const auto cells = split(lines[i]);
-      REQUIRE(cells.size() == 8);
+      REQUIRE(cells.size() == 9);
       CHECK(std::stoi(cells[2]) >= 20);          // AV slots only
       CHECK(cells[3].rfind("av_", 0) == 0);      // ...holding AVs
       CHECK(cells[4] == "2");                    // always_right

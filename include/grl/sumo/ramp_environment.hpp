@@ -160,7 +160,10 @@ class RampEnvironment {
         ++metrics_.actions_requested[a];
         const int lane = slots.lane[s];
         const int target = std::clamp(lane + (a == 0 ? 1 : 0) - (a == 2 ? 1 : 0), 0, num_lanes - 1);
-        if (target == lane) continue;
+        if (target == lane) {
+          slots.command[s] = CommandStatus::kept;
+          continue;
+        }
         const std::string& id = tracker_.vehicle_id(slot);
         if (config_.mode == ControlMode::rl_safe) {
           const int state = Backend::Vehicle::getLaneChangeState(id, target > lane ? 1 : -1).first;

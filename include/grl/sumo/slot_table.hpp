@@ -18,7 +18,8 @@ enum class SlotStatus : std::uint8_t {
 
 /// What became of an AV's action in a step.
 enum class CommandStatus : std::uint8_t {
-  none,     ///< no lane change asked (straight, a lane at the edge of the road, a junction)
+  none,     ///< no action counted: no AV, inside a junction, or SUMO steers the AVs
+  kept,     ///< counted, no lane change to ask for (straight, or no lane beyond the road's edge)
   sent,     ///< the lane change went to SUMO
   dropped   ///< the safety filter (rl_safe) held it back
 };
