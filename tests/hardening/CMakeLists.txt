@@ -18,7 +18,7 @@ if(TARGET grl-train)
   add_dependencies(hardening_train grl-train)
 
   # grl-train's handling of concurrent writers, inputs SUMO cannot take and its own outputs.
-  foreach(_suite run_lock run_inputs run_outputs)
+  foreach(_suite run_lock run_inputs run_outputs gui_faults)
     grl_add_doctest(hardening_${_suite} SOURCES test_${_suite}.cpp LABELS "hardening;sumo")
     target_include_directories(hardening_${_suite} PRIVATE ${PROJECT_SOURCE_DIR}/tests/train)
     target_compile_definitions(hardening_${_suite} PRIVATE GRL_TRAIN_EXE="$<TARGET_FILE:grl-train>")

@@ -59,6 +59,14 @@ inline Outcome run_program(const std::string& exe, const std::vector<std::string
 
 inline Outcome run_grl_train(const std::vector<std::string>& args) { return run_program(GRL_TRAIN_EXE, args); }
 
+/// grl-train under /usr/bin/env: `env` holds env's own arguments ("-u", "DISPLAY", "PATH=...").
+inline Outcome grl_train_with_env(const std::vector<std::string>& env, const std::vector<std::string>& args) {
+  std::vector<std::string> all = env;
+  all.push_back(GRL_TRAIN_EXE);
+  all.insert(all.end(), args.begin(), args.end());
+  return run_program("/usr/bin/env", all);
+}
+
 inline std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream ss;

@@ -27,13 +27,6 @@ fs::path trained_run(const fs::path& dir) {
   return dir / "run";
 }
 
-Outcome grl_train_with_env(const std::vector<std::string>& env, const std::vector<std::string>& args) {
-  std::vector<std::string> all = env;
-  all.push_back(GRL_TRAIN_EXE);
-  all.insert(all.end(), args.begin(), args.end());
-  return run_program("/usr/bin/env", all);
-}
-
 }  // namespace
 
 TEST_CASE("--eval --gui in sumo-gui gives the libsumo evaluation's rows and the requested snapshot") {

@@ -79,6 +79,7 @@ class RampEnvironment {
     const auto dir = files_.sumocfg.parent_path();
     const std::string pid = std::to_string(::getpid());
     errors_log_ = dir / ("sumo-stderr-" + pid + ".log");
+    session_.set_gui_log(dir / ("sumo-gui-" + pid + ".log"));
   }
 
   /// Starts (or reloads) an episode with SUMO seed `seed`, runs the warm-up without actions

@@ -4,8 +4,13 @@
 // second live owner per back end is refused, not shared.
 
 #include <grl/sumo/backend.hpp>
+#include <grl/sumo/gui_process.hpp>
 
 #include <atomic>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -41,6 +46,7 @@ class SumoSession {
       if (Backend::Simulation::isLoaded()) Backend::Simulation::close();
     } catch (...) {  // a destructor must not throw; the process keeps running
     }
+    gui_.reset();  // sumo-gui quits on close (--quit-on-end); one that does not is killed
     live() = false;
   }
 
@@ -53,6 +59,13 @@ class SumoSession {
     try {
       if (Backend::Simulation::isLoaded()) {
         Backend::Simulation::load(full);
+      } else if constexpr (Backend::supports_gui) {
+        if (options_.gui) {
+          start_gui(full);
+        } else {
+          full.insert(full.begin(), binary());
+          Backend::Simulation::start(full);
+        }
       } else {
         full.insert(full.begin(), binary());
         Backend::Simulation::start(full);
@@ -65,17 +78,31 @@ class SumoSession {
     }
   }
 
+  /// Where sumo-gui's own output goes (the default: the temporary directory).
+  void set_gui_log(std::filesystem::path log) { gui_log_ = std::move(log); }
+
   /// The simulator binary the back end starts: sumo or sumo-gui.
   std::string binary() const { return options_.gui ? "sumo-gui" : "sumo"; }
   const SimulatorOptions& options() const { return options_; }
 
  private:
+  /// sumo-gui started and watched by grl (gui_process.hpp), then connected to over TraCI.
+  template <class B = Backend>
+  void start_gui(const std::vector<std::string>& args) {
+    // A sumo-gui that dies mid-run must be a TraCI error, not a SIGPIPE that ends grl-train.
+    std::signal(SIGPIPE, SIG_IGN);
+    const auto log = gui_log_.empty() ? std::filesystem::temp_directory_path() / "grl-sumo-gui.log" : gui_log_;
+    gui_.emplace(binary(), args, log, [](int port) { B::Simulation::init(port, 0); }, std::chrono::seconds(10));
+  }
+
   static std::atomic<bool>& live() {
     static std::atomic<bool> flag{false};
     return flag;
   }
 
   SimulatorOptions options_;
+  std::filesystem::path gui_log_;
+  std::optional<GuiProcess> gui_;
 };
 
 }  // namespace grl::sumo
