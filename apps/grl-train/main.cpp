@@ -9,6 +9,7 @@
 #include "config.hpp"
 #include "export_npz.hpp"
 #include "gui.hpp"
+#include "run_lock.hpp"
 #include "run_options.hpp"
 #include "runs.hpp"
 
@@ -69,7 +70,7 @@ int main(int argc, char** argv) {
   CLI::App app{"grl-train: train and test a graph RL agent (or the rule-based baseline) on the "
                "SUMO ramp scenario, as in the paper"};
   std::string algo, preset, config_file, out_dir = "grl-train-out", resume;
-  std::uint64_t seed = 0;
+  std::int64_t seed = 0;  // signed: CLI11 would wrap -1 into an unsigned seed
   std::int64_t episodes = 0, test_episodes = 0, checkpoint_every = 50, stop_after = 0;
   bool print_config = false, quiet = false, force = false, trajectories = false, gui = false;
   std::string eval_checkpoint, eval_mode;
@@ -92,16 +93,15 @@ int main(int argc, char** argv) {
                  "Continue the run saved in this checkpoint (its directory's config.json is used)");
   app.add_option("--checkpoint-every", checkpoint_every,
                  "Write a checkpoint every N training episodes (and always at the end); 0: only at the end")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->capture_default_str();
   app.add_option("--stop-after", stop_after,
                  "Stop after N training episodes of this process, leaving a checkpoint to --resume "
-                 "(for time-limited job slots)")
-      ->check(CLI::PositiveNumber);
+                 "(for time-limited job slots)");
   auto* o_eval = app.add_option("--eval", eval_checkpoint,
                                 "Evaluate instead of training: greedy episodes (--episodes N, default the run's "
-                                "test_episodes) of this checkpoint, configured by its run's config.json, into a new "
-                                "--out; a baseline (--algo rule ...) needs no checkpoint")
+                                "test_episodes) of this checkpoint, configured by its run's config.json (or --config "
+                                "when the checkpoint has none beside it), into a new --out; a baseline (--algo rule "
+                                "...) needs no checkpoint")
                      ->expected(0, 1);
   auto* o_mode = app.add_option("--mode", eval_mode, "With --eval: control of the AVs (default the run's test_mode)")
                      ->check(CLI::IsMember(std::vector<std::string>(control_mode_names.begin(), control_mode_names.end())));
@@ -147,7 +147,14 @@ int main(int argc, char** argv) {
     ConfigOverrides flags;
     if (*o_algo) flags.algo = parse_algo(algo);
     if (*o_preset) flags.preset = preset;
-    if (*o_seed) flags.seed = seed;
+    // Checked here rather than by CLI11, whose ranges print DBL_MAX in full.
+    if (*o_seed && seed < 0) throw ConfigError("seed", "--seed " + std::to_string(seed) + ": expected an integer >= 0");
+    if (checkpoint_every < 0)
+      throw ConfigError("checkpoint_every",
+                        "--checkpoint-every " + std::to_string(checkpoint_every) + ": expected an integer >= 0");
+    if (app.get_option("--stop-after")->count() && stop_after < 1)
+      throw ConfigError("stop_after", "--stop-after " + std::to_string(stop_after) + ": expected an integer >= 1");
+    if (*o_seed) flags.seed = static_cast<std::uint64_t>(seed);
     if (*o_episodes) flags.episodes = episodes;
     if (*o_test) flags.test_episodes = test_episodes;
     std::optional<json> file;
@@ -175,6 +182,12 @@ int main(int argc, char** argv) {
           file = read_config_file(run_config.string());
           if (file->is_object() && file->contains("scenario") && (*file)["scenario"].is_object())
             (*file)["scenario"].erase("work_dir");  // the evaluation simulates in its own --out
+        } else if (config_file.empty()) {
+          // The presets' defaults would evaluate another configuration than the one trained.
+          throw ConfigError("eval", "--eval '" + eval_checkpoint + "': its run's configuration " +
+                                        run_config.string() +
+                                        " does not exist; give the configuration the checkpoint was trained "
+                                        "with by --config FILE");
         }
       }
       if (*o_mode) {
@@ -183,6 +196,10 @@ int main(int argc, char** argv) {
       }
     }
     if (!resume.empty()) {
+      if (std::error_code ec; !std::filesystem::is_regular_file(resume, ec))
+        throw ConfigError("resume", "--resume '" + resume + "': " +
+                                        (std::filesystem::is_directory(resume, ec) ? "a directory, not a checkpoint file"
+                                                                                    : "no such checkpoint file"));
       // The run's own configuration, so a resumed run cannot silently become another one.
       opts.resume = resume;
       if (out_dir == "grl-train-out" && !app.get_option("--out")->count())
@@ -211,7 +228,8 @@ int main(int argc, char** argv) {
     limits.bytes_per_transition = []<class... S>(EntryList<S...>) {
       return std::max({grl::ReplayBuffer<S::sizes::num_nodes, S::sizes::num_features, float>::bytes_per_transition...});
     }(Scenarios{});
-    cfg = make_config(file ? &*file : nullptr, flags, (opts.out / "sumo").string(), limits);
+    // work_dir is relative to --out (resolve_work_dir): config.json stays valid wherever the run goes.
+    cfg = make_config(file ? &*file : nullptr, flags, "sumo", limits);
     if (eval && eval_checkpoint.empty() && !is_baseline(cfg.algo))
       throw ConfigError("eval", "--algo " + std::string(to_string(cfg.algo)) +
                                     " learns: --eval needs its checkpoint (--eval CHECKPOINT)");
@@ -224,8 +242,19 @@ int main(int argc, char** argv) {
     return 0;
   }
   try {
+    // One writer per --out, held to the end. An --eval whose --out is its checkpoint's run is
+    // refused by run_eval without touching that run, lock file included.
+    std::optional<RunLock> lock;
+    std::error_code ec;
+    if (!eval || eval_checkpoint.empty() ||
+        !std::filesystem::equivalent(std::filesystem::absolute(opts.out),
+                                     std::filesystem::absolute(eval_checkpoint).parent_path(), ec))
+      lock.emplace(opts.out);
     if (eval) return run_eval(cfg, opts, eval_checkpoint);
     return run(cfg, opts);
+  } catch (const RunLocked& e) {
+    std::cerr << "grl-train: " << e.what() << "\n";
+    return 2;
   } catch (const grl::io::CheckpointError& e) {
     std::cerr << "\ngrl-train: " << e.what() << "\n";
     return 3;
