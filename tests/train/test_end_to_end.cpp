@@ -4,24 +4,20 @@
 // uninterrupted one, also with n-step returns and prioritized replay.
 
 #include "run_program.hpp"
+#include "spawn_grl_train.hpp"
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <charconv>
-#include <chrono>
 #include <cmath>
 #include <string>
-#include <algorithm>
-#include <thread>
 #include <vector>
-
-extern char** environ;
 
 using namespace grl_test;
 
@@ -270,15 +266,9 @@ TEST_CASE("SIGTERM ends the episode, checkpoints, and the resumed run equals the
   std::vector<std::string> args{GRL_TRAIN_EXE, "--config", (dir / "config.json").string(), "--out",
                                 part.string(), "--quiet"};
   args.insert(args.end(), common.begin(), common.end());
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  REQUIRE(::posix_spawn(&pid, GRL_TRAIN_EXE, nullptr, nullptr, argv.data(), environ) == 0);
+  const pid_t pid = spawn_grl_train(args, dir / "part.log");
   // Signal as soon as the first episode is logged: the run is then well inside training.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (lines_of(slurp(part / "train.csv")).size() < 2 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  wait_for_rows(part / "train.csv", 1);
   REQUIRE(::kill(pid, SIGTERM) == 0);
   int raw = 0;
   REQUIRE(::waitpid(pid, &raw, 0) == pid);
