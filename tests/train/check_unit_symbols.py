@@ -4,7 +4,7 @@
 Usage: check_unit_symbols.py OBJECT...  (the objects of grl-train's generated units, named
 <scenario>_<network>[_gui].cpp.o, and grl-probe's probe.cpp.o)
 
-- A unit that only evaluates (a _gui unit, grl-probe) holds agents (their constructor) but no
+- A unit that only evaluates (a _gui unit, grl-probe) holds agents (their destructor) but no
   Agent<...>::update() and no backward pass: greedy episodes compile no learning.
 - A network's training unit holds update() (the control that the pattern finds it), and
   exactly the eight agents of its own architecture (four algorithms x two replay policies).
@@ -19,7 +19,7 @@ ARCHITECTURES = {"gcn": "ReferenceArchitecture", "gcn_self_loops": "SelfLoopArch
                  "gat": "GatArchitecture", "sage": "SageArchitecture"}
 UPDATE = re.compile(r"grl::Agent<.*>::update\(\)")
 BACKWARD = re.compile(r"::backward\(")
-AGENT_CTOR = re.compile(r"grl::Agent<(.*)>::Agent\(grl::AgentParameters const&\)")
+AGENT = re.compile(r"grl::Agent<(.*)>::~Agent\(\)")
 
 
 def symbols(obj):
@@ -35,7 +35,7 @@ def main(objects):
             continue
         unit = name[: -len(".cpp.o")]
         syms = symbols(obj)
-        agents = {m.group(1) for s in syms for m in [AGENT_CTOR.search(s)] if m}
+        agents = {m.group(1) for s in syms for m in [AGENT.search(s)] if m}
         has_update = any(UPDATE.search(s) for s in syms)
         has_backward = any(BACKWARD.search(s) for s in syms)
         evaluates_only = unit.endswith("_gui") or unit == "probe"
