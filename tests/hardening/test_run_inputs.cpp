@@ -1,4 +1,4 @@
-// grl-train on inputs it used to take wrongly: an --eval without its run's configuration,
+// grl-train on inputs that are easy to get wrong: an --eval without its run's configuration,
 // SUMO options that clash with grl's own or stall SUMO, errors SUMO reports at load, paths
 // with XML's special characters, scenario values outside what a road can carry, and the
 // messages and hints of bad flags, and --help of the helper programs.
