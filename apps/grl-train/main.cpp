@@ -6,6 +6,7 @@
 // Exit status: 0 success, 1 a failure while running (simulator, I/O, non-finite values),
 // 2 a bad command line or configuration (nothing written then), 3 an unusable checkpoint.
 
+#include "command_line.hpp"
 #include "config.hpp"
 #include "export_npz.hpp"
 #include "gui.hpp"
@@ -122,14 +123,7 @@ int main(int argc, char** argv) {
   o_export->needs(o_npz);
   o_npz->needs(o_export);
   // ---- end of --export
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::Success& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const auto status = parse_command_line(app, argc, argv)) return *status;
   if (*o_export) return run_export(app, export_checkpoint, export_npz_path, quiet);  // nothing else runs
 
   RunOptions opts;
@@ -242,14 +236,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   try {
-    // One writer per --out, held to the end. An --eval whose --out is its checkpoint's run is
-    // refused by run_eval without touching that run, lock file included.
-    std::optional<RunLock> lock;
-    std::error_code ec;
-    if (!eval || eval_checkpoint.empty() ||
-        !std::filesystem::equivalent(std::filesystem::absolute(opts.out),
-                                     std::filesystem::absolute(eval_checkpoint).parent_path(), ec))
-      lock.emplace(opts.out);
+    if (eval) refuse_eval_into_its_run(opts.out, eval_checkpoint);
+    const RunLock lock(opts.out);  // one writer per --out, held to the end
     if (eval) return run_eval(cfg, opts, eval_checkpoint);
     return run(cfg, opts);
   } catch (const RunLocked& e) {

@@ -7,6 +7,7 @@
 // Exit status: 0 printed, 1 unreadable run, 2 bad command line, 3 unusable checkpoint.
 
 #include "agents.hpp"
+#include "command_line.hpp"
 #include "config.hpp"
 #include "networks.hpp"
 #include "scenarios.hpp"
@@ -56,14 +57,7 @@ int main(int argc, char** argv) {
                "of the ramp scenario"};
   std::string run_dir;
   app.add_option("RUN_DIR", run_dir, "A grl-train output directory (config.json and checkpoint.grl)")->required();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::Success& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const auto status = parse_command_line(app, argc, argv)) return *status;
   const std::filesystem::path dir = run_dir;
   TrainConfig cfg;
   try {

@@ -62,16 +62,21 @@ inline int run(const TrainConfig& cfg, const RunOptions& opts) {
   });
 }
 
+/// Throws UsageError when --eval's `out` is the directory of `checkpoint`'s run: an evaluation
+/// writes into a new directory and never touches the training run (its lock file included,
+/// so this is checked before --out is locked).
+inline void refuse_eval_into_its_run(const std::filesystem::path& out, const std::filesystem::path& checkpoint) {
+  namespace fs = std::filesystem;
+  if (checkpoint.empty()) return;
+  std::error_code ec;
+  if (fs::equivalent(fs::absolute(out), fs::absolute(checkpoint).parent_path(), ec))
+    throw UsageError("--out '" + out.string() + "' is the directory of the checkpoint's run; an evaluation "
+                     "writes into a new directory and never touches the training run");
+}
+
 /// grl-train --eval: greedy episodes of a trained policy (loaded from `checkpoint`) or of a
 /// baseline (no checkpoint) into a new output directory; the checkpoint's run is only read.
 inline int run_eval(const TrainConfig& cfg, const RunOptions& opts, const std::filesystem::path& checkpoint) {
-  namespace fs = std::filesystem;
-  if (!checkpoint.empty()) {
-    std::error_code ec;
-    if (fs::equivalent(fs::absolute(opts.out), fs::absolute(checkpoint).parent_path(), ec))
-      throw UsageError("--out '" + opts.out.string() + "' is the directory of the checkpoint's run; an evaluation "
-                       "writes into a new directory and never touches the training run");
-  }
   return with_entries(cfg, [&]<class S, class N>(std::type_identity<S>, std::type_identity<N>) {
     return opts.gui ? GuiRuns<S, N>::eval(cfg, opts, checkpoint) : Runs<S, N>::eval(cfg, opts, checkpoint);
   });
