@@ -7,8 +7,8 @@
 #include "networks.hpp"
 
 #include <grl/rl/parameters.hpp>
-#include <grl/sumo/config_check.hpp>
-#include <grl/sumo/ramp_config.hpp>
+#include <grl/sumo/ramp/validate.hpp>
+#include <grl/sumo/ramp/config.hpp>
 
 #include <unistd.h>
 

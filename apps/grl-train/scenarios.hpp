@@ -6,8 +6,8 @@
 
 #include "entry_list.hpp"
 
-#include <grl/sumo/ramp_environment.hpp>
-#include <grl/sumo/ramp_sizes.hpp>
+#include <grl/sumo/ramp/environment.hpp>
+#include <grl/sumo/ramp/sizes.hpp>
 
 #include <string_view>
 

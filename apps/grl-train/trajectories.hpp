@@ -13,7 +13,7 @@
 // The rows are the requests test.csv counts (actions_*, commands_blocked): an AV inside a
 // junction cannot act and has none, and neither has a baseline whose AVs SUMO steers.
 
-#include <grl/sumo/slot_table.hpp>
+#include <grl/sumo/slots.hpp>
 
 #include <array>
 #include <cstdint>

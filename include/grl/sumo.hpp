@@ -1,6 +1,7 @@
 #pragma once
-// Umbrella header of grl's libsumo adapter (link grl::sumo).
+// Umbrella header of grl's SUMO scenarios on libsumo (link grl::sumo): the ramp (the paper's)
+// and the on-ramp merge, each a Scenario of the environment template.
 
 #include <grl/grl.hpp>
 
-#include <grl/sumo/ramp_env.hpp>
+#include <grl/sumo/ramp/libsumo.hpp>

@@ -3,9 +3,9 @@
 // by a libsumo and a TraCI translation unit (SUMO's headers allow one API per unit), so this
 // header includes neither: it only uses the environment's interface.
 
-#include <grl/sumo/metrics.hpp>
-#include <grl/sumo/ramp_config.hpp>
-#include <grl/sumo/slot_table.hpp>
+#include <grl/sumo/ramp/metrics.hpp>
+#include <grl/sumo/ramp/config.hpp>
+#include <grl/sumo/ramp/slot_table.hpp>
 
 #include <cstdint>
 #include <random>

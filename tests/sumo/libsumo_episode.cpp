@@ -1,7 +1,7 @@
 // The libsumo side of the back-end comparison (test_traci_backend.cpp).
 #include "backend_episode.hpp"
 
-#include <grl/sumo/ramp_env.hpp>
+#include <grl/sumo/ramp/libsumo.hpp>
 
 namespace grl_test {
 

@@ -1,9 +1,9 @@
 // Reward terms and graph tensors on constructed slot tables (no simulator): values by hand.
 #include "alloc_counter.hpp"
 
-#include <grl/sumo/observation_builder.hpp>
-#include <grl/sumo/reward.hpp>
-#include <grl/sumo/road_names.hpp>
+#include <grl/sumo/ramp/observation.hpp>
+#include <grl/sumo/ramp/reward.hpp>
+#include <grl/sumo/ramp/roads.hpp>
 
 #include <doctest/doctest.h>
 
@@ -17,7 +17,7 @@ constexpr int av0 = Sizes::num_hv;  // first AV slot
 
 void put(Table& t, int slot, int ramp, double x, int lane, int segment, double speed) {
   const auto s = static_cast<std::size_t>(slot);
-  t.status[s] = SlotStatus::on_highway;
+  t.status[s] = SlotStatus::on_road;
   t.ramp[s] = static_cast<std::int8_t>(ramp);
   t.x[s] = x;
   t.lane[s] = static_cast<std::int8_t>(lane);

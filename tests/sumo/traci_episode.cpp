@@ -1,7 +1,7 @@
 // The TraCI side of the back-end comparison (test_traci_backend.cpp): plain sumo as a child.
 #include "backend_episode.hpp"
 
-#include <grl/sumo/ramp_env_traci.hpp>
+#include <grl/sumo/ramp/traci.hpp>
 
 namespace grl_test {
 

@@ -1,39 +1,60 @@
 #pragma once
-// What an episode of the ramp scenario achieved, and what happened in the last step.
+// What every scenario reports per episode (the field's measures: collisions, emergency
+// brakes, lane changes per AV-km, mean speed) and what happened in the last simulation step.
+// A scenario's own metrics derive from TrafficMetrics.
+
+#include <array>
+#include <cstddef>
 
 namespace grl::sumo {
 
-/// Episode metrics. Exits and collisions count from the episode start (warm-up included);
-/// steps, rewards and the AV speed count agent steps only.
-struct EpisodeMetrics {
+/// Counts from the episode start; steps, rewards, speeds, distances and lane changes count
+/// agent steps only (after the warm-up); collisions and emergency brakes count every step.
+struct TrafficMetrics {
   int steps = 0;               ///< agent steps taken (after the warm-up)
-  int departed_hv = 0;
-  int departed_av = 0;
-  int own_ramp_exits = 0;      ///< AVs that took their own off-ramp
-  int wrong_ramp_exits = 0;    ///< AVs that took the other off-ramp
-  int highway_end_exits = 0;   ///< AVs that missed their ramp and drove to the highway's end
-  int collisions = 0;          ///< vehicles that entered a collision (a two-car crash counts 2)
   double total_reward = 0.0;   ///< sum of the agent steps' rewards
-  double av_speed_sum = 0.0;   ///< m/s, over (AV on the highway, agent step) pairs
-  long av_speed_samples = 0;
-  /// Actions requested for AVs that could act (on the highway, outside a junction), per
-  /// action: 0 left, 1 straight, 2 right. All zero when SUMO steers the AVs.
-  long actions_requested[3] = {0, 0, 0};
-  /// Lane changes the rl_safe filter dropped because SUMO reported them blocked.
-  long commands_blocked = 0;
+  int collisions = 0;          ///< vehicles that entered a collision (a two-car crash counts 2)
+  /// Onsets of hard braking: a vehicle whose acceleration fell below −emergency_brake_decel
+  /// (it counts again only after it braked more gently in between).
+  int emergency_brakes = 0;
+  int av_lane_changes = 0;     ///< lane changes of AVs between two normal edges' lanes
+  double av_distance_m = 0.0;  ///< distance the AVs drove (speed × step length)
+  double speed_sum = 0.0;      ///< m/s, over (vehicle on the road, agent step) pairs
+  long speed_samples = 0;
 
-  int wrong_exits() const { return wrong_ramp_exits + highway_end_exits; }
-  /// Mean speed of AVs on the highway over the agent steps (m/s); 0 before any sample.
-  double mean_av_speed() const { return av_speed_samples > 0 ? av_speed_sum / static_cast<double>(av_speed_samples) : 0.0; }
-  long actions_total() const { return actions_requested[0] + actions_requested[1] + actions_requested[2]; }
+  /// Mean speed of every vehicle on the road over the agent steps (m/s); 0 before any sample.
+  double mean_speed() const { return speed_samples > 0 ? speed_sum / static_cast<double>(speed_samples) : 0.0; }
+  /// AV lane changes per AV-km driven; 0 before the AVs drove any distance.
+  double lane_changes_per_km() const { return av_distance_m > 0.0 ? av_lane_changes / (av_distance_m / 1000.0) : 0.0; }
+};
+
+/// Counts hard-braking onsets per slot: a slot counts when its acceleration falls below
+/// −threshold and did not in the step before.
+template <int N>
+class HardBrakeCounter {
+ public:
+  void clear() { braking_.fill(false); }
+  /// Records slot `slot`'s acceleration (m/s²) of this step; true at an onset.
+  bool record(int slot, double acceleration, double threshold) {
+    const auto s = static_cast<std::size_t>(slot);
+    const bool now = acceleration < -threshold;
+    const bool onset = now && !braking_[s];
+    braking_[s] = now;
+    return onset;
+  }
+  /// The slot left the road: its state starts afresh.
+  void forget(int slot) { braking_[static_cast<std::size_t>(slot)] = false; }
+
+ private:
+  std::array<bool, static_cast<std::size_t>(N)> braking_{};
 };
 
 /// Events of the last simulation step: steps without any are the steady state.
 struct StepEvents {
   int departed = 0;
-  int arrived = 0;     ///< arrivals libsumo reports (highway end or off-ramp end)
-  int exited = 0;      ///< vehicles that entered an off-ramp
-  int rerouted = 0;    ///< routes set by the reference router
+  int arrived = 0;     ///< arrivals libsumo reports (the end of a road)
+  int exited = 0;      ///< vehicles that left the scenario's roads another way (an off-ramp)
+  int rerouted = 0;    ///< routes set by the scenario
   int colliding = 0;   ///< vehicles libsumo reports in collision
   bool any() const { return departed + arrived + exited + rerouted + colliding > 0; }
 };

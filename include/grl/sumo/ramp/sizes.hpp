@@ -1,6 +1,6 @@
 #pragma once
 // Compile-time sizes of the ramp scenario: vehicle counts, lanes and the feature width they
-// imply. Run-time values live in RampScenarioConfig (ramp_config.hpp).
+// imply. Run-time values live in RampScenarioConfig (config.hpp).
 
 namespace grl::sumo {
 

@@ -1,8 +1,8 @@
 #pragma once
-// The ramp scenario on libsumo, in this process: RampEnvironment<Sizes> (ramp_environment.hpp).
+// The ramp scenario on libsumo, in this process: RampEnvironment<Sizes> (environment.hpp).
 
 #include <grl/sumo/libsumo_backend.hpp>
-#include <grl/sumo/ramp_environment.hpp>
+#include <grl/sumo/ramp/environment.hpp>
 
 namespace grl::sumo {
 

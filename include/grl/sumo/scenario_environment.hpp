@@ -1,31 +1,22 @@
 #pragma once
-// The SUMO adapter: the two-off-ramp highway as a GraphEnvironment (docs/architecture.md).
-// Each step: AV lane-change actions -> Simulation::step -> the VehicleTracker reads the new
-// state -> graph tensors and the four reward terms. The back end is a template parameter; this
-// header includes no SUMO header: include <grl/sumo/ramp_env.hpp> (libsumo) or
-// <grl/sumo/ramp_env_traci.hpp> (TraCI).
+// One environment template for every SUMO scenario (scenario.hpp): any Scenario as a
+// grl::GraphEnvironment on a back end. Each step: the scenario's model sends the AVs'
+// commands -> Simulation::step -> the model reads the new state -> graph tensors and reward
+// terms. This header includes no SUMO header: include a back end (libsumo_backend.hpp or
+// traci_backend.hpp) in the unit that names the environment.
 
 #include <grl/env/environment.hpp>
 #include <grl/graph/observation.hpp>
 #include <grl/sumo/backend.hpp>
-#include <grl/sumo/config_check.hpp>
 #include <grl/sumo/load_errors.hpp>
-#include <grl/sumo/metrics.hpp>
-#include <grl/sumo/observation_builder.hpp>
-#include <grl/sumo/ramp_config.hpp>
-#include <grl/sumo/ramp_sizes.hpp>
-#include <grl/sumo/reward.hpp>
-#include <grl/sumo/scenario_files.hpp>
+#include <grl/sumo/scenario.hpp>
 #include <grl/sumo/session.hpp>
-#include <grl/sumo/slot_table.hpp>
-#include <grl/sumo/vehicle_tracker.hpp>
 
 #include <unistd.h>
 
-#include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
-#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -33,48 +24,35 @@
 
 namespace grl::sumo {
 
-namespace detail {
-
-// SUMO's LaneChangeAction bits (tools/traci/constants.py); libsumo's headers lack them.
-inline constexpr int lca_unknown = 1 << 30;
-inline constexpr int lca_blocked = (1 << 9) | (1 << 10) | (1 << 11) | (1 << 12) | (1 << 14) | (1 << 28);
-
-}  // namespace detail
-
-/// SUMO's ramp scenario as a graph environment (satisfies grl::GraphEnvironment).
-///
-/// Slots: the k-th HV to depart is slot k, the k-th AV slot num_hv + k, for the whole episode.
-/// Actions per AV slot: 0 = left (lane + 1), 1 = straight, 2 = right; clamped to the edge's
-/// lanes, ignored inside junctions, ignored entirely by the rule-based mode. A back end drives
+/// Scenario `S` as a graph environment (satisfies grl::GraphEnvironment). A back end drives
 /// one simulation per process: constructing a second environment on it while one lives throws.
 ///
-/// @tparam Sizes    RampSizes<...>: vehicle counts and lanes (compile time)
+/// @tparam S        a Scenario (scenario.hpp): sizes, configuration, files, model
 /// @tparam Backend  Libsumo (in-process, the default) or Traci (a sumo / sumo-gui process)
-template <class Sizes = PaperRampSizes, class Backend = Libsumo>
-class RampEnvironment {
-  using tracker_type = VehicleTracker<Sizes, Backend>;
-
+template <Scenario S, class Backend = Libsumo>
+class ScenarioEnvironment {
  public:
-  using sizes_type = Sizes;
+  using scenario_type = S;
   using backend_type = Backend;
-  static constexpr int num_hv = Sizes::num_hv;
-  static constexpr int num_av = Sizes::num_av;
-  static constexpr int num_lanes = Sizes::num_lanes;
-  static constexpr int num_nodes = Sizes::num_nodes;
-  static constexpr int num_features = Sizes::num_features;
-  static constexpr int num_actions = 3;
-  static constexpr int num_highway_edges = Sizes::num_highway_edges;
+  using config_type = typename S::config_type;
+  using metrics_type = typename S::metrics_type;
+  using reward_terms_type = typename S::reward_terms_type;
+  using slot_table_type = typename S::slot_table_type;
+  using model_type = typename S::template model<Backend>;
+  static constexpr int num_nodes = S::num_nodes;
+  static constexpr int num_features = S::num_features;
+  static constexpr int num_actions = S::num_actions;
   using observation_type = GraphObservation<num_nodes, num_features, float>;
   using actions_type = ActionVector<num_nodes>;
   using agent_rewards_type = Eigen::Array<double, num_nodes, 1>;
-  using slot_table_type = SlotTable<Sizes>;
+  static_assert(ScenarioModel<model_type, S>, "S::model<Backend> lacks a member ScenarioEnvironment calls (scenario.hpp)");
 
   /// Validates `config`, generates the scenario files (netconvert only on a cache miss) and
   /// claims the back end's simulation. The simulation starts at the first reset().
-  explicit RampEnvironment(RampScenarioConfig config = paper_preset(), SimulatorOptions simulator = {})
+  explicit ScenarioEnvironment(config_type config, SimulatorOptions simulator = {})
       : config_(std::move(config)), session_(simulator) {
     validate(config_);
-    files_ = prepare_scenario_files(config_, ScenarioCounts{num_hv, Sizes::num_av_per_ramp, num_lanes});
+    files_ = S::prepare_files(config_);
     // One log per process: runs of the same scenario share its directory.
     const auto dir = files_.sumocfg.parent_path();
     const std::string pid = std::to_string(::getpid());
@@ -95,12 +73,12 @@ class RampEnvironment {
     if (!session_.options().gui) capture.emplace(errors_log_);
     session_.load(args);
     try {
-      tracker_.read_geometry(files_.network.string());
+      model_.read_geometry(files_);
       clear_episode();
       started_ = true;
       for (int i = 0; i < config_.warmup_steps; ++i) {
         Backend::Simulation::step();
-        tracker_.observe(config_, metrics_);
+        model_.observe(config_, metrics_);
       }
     } catch (const std::exception& e) {
       started_ = false;
@@ -115,8 +93,8 @@ class RampEnvironment {
       throw std::runtime_error("grl::sumo: SUMO reported errors loading the scenario (" + line + ") or in its " +
                                std::to_string(config_.warmup_steps) + " warm-up steps: " + errors);
     }
-    build_observation(tracker_.slots(), config_, obs_);
-    terms_ = RewardTerms{};
+    model_.build_observation(config_, obs_);
+    terms_ = reward_terms_type{};
     agent_rewards_.setZero();
     return obs_;
   }
@@ -137,51 +115,17 @@ class RampEnvironment {
 
   // ---- the three phases of step(), public for tests and the benchmark ------------------
 
-  /// Sends the lane-change commands of `actions` (AV slots with mask 1 on a normal edge).
-  /// Throws std::invalid_argument for an action outside {0, 1, 2} in such a slot.
+  /// Sends the AVs' commands of `actions` (the scenario's model says which slots can act).
+  /// Throws std::invalid_argument for an action outside the scenario's in such a slot.
   void apply_actions(const actions_type& actions) {
     require_running("apply_actions");
-    if (sumo_steers_avs(config_.mode)) return;
-    auto& slots = tracker_.slots();
-    for (int i = num_hv; i < num_nodes; ++i) {
-      const auto a = actions(i);
-      if (slots.present(i) && (a < 0 || a > 2)) {
-        throw std::invalid_argument("grl::sumo: action " + std::to_string(a) + " for AV slot " +
-                                    std::to_string(i) + "; expected 0 (left), 1 (straight) or 2 (right)");
-      }
-    }
-    int slot = -1;
-    commands_ = 0;
-    slots.command.fill(CommandStatus::none);
     try {
-      for (slot = num_hv; slot < num_nodes; ++slot) {
-        const auto s = static_cast<std::size_t>(slot);
-        if (!slots.present(slot) || slots.segment[s] < 0) continue;  // never inside a junction
-        const int a = actions(slot);
-        ++metrics_.actions_requested[a];
-        const int lane = slots.lane[s];
-        const int target = std::clamp(lane + (a == 0 ? 1 : 0) - (a == 2 ? 1 : 0), 0, num_lanes - 1);
-        if (target == lane) {
-          slots.command[s] = CommandStatus::kept;
-          continue;
-        }
-        const std::string& id = tracker_.vehicle_id(slot);
-        if (config_.mode == ControlMode::rl_safe) {
-          const int state = Backend::Vehicle::getLaneChangeState(id, target > lane ? 1 : -1).first;
-          if ((state & (detail::lca_unknown | detail::lca_blocked)) != 0) {
-            ++metrics_.commands_blocked;
-            slots.command[s] = CommandStatus::dropped;
-            continue;
-          }
-        }
-        Backend::Vehicle::changeLane(id, target, config_.step_length);
-        slots.command[s] = CommandStatus::sent;
-        ++commands_;
-      }
+      model_.apply_actions(config_, actions, metrics_);
+    } catch (const std::invalid_argument&) {
+      throw;  // the caller's bad action: the episode goes on
     } catch (const std::exception& e) {
       over_ = true;
-      throw std::runtime_error(context("apply_actions") + "AV slot " + std::to_string(slot) + " ('" +
-                               tracker_.vehicle_id(slot) + "'): " + e.what());
+      throw std::runtime_error(context("apply_actions") + e.what());
     }
   }
 
@@ -203,25 +147,20 @@ class RampEnvironment {
     advanced_ = false;
     int fresh_collisions = 0;
     try {
-      fresh_collisions = tracker_.observe(config_, metrics_);
+      fresh_collisions = model_.observe(config_, metrics_);
     } catch (const std::exception& e) {
       over_ = true;
       throw std::runtime_error(context("reading the state") + e.what());
     }
-    const auto& slots = tracker_.slots();
-    build_observation(slots, config_, obs_);
-    terms_ = compute_reward(slots, config_, fresh_collisions);
-    compute_agent_rewards(slots, config_, agent_rewards_);
+    model_.build_observation(config_, obs_);
+    terms_ = model_.reward(config_, fresh_collisions);
+    model_.agent_rewards(config_, agent_rewards_);
     ++metrics_.steps;
     metrics_.total_reward += terms_.total;
-    for (int i = num_hv; i < num_nodes; ++i) {
-      if (!slots.present(i)) continue;
-      metrics_.av_speed_sum += slots.speed[static_cast<std::size_t>(i)];
-      ++metrics_.av_speed_samples;
-    }
+    model_.count_agent_step(config_, metrics_);
     StepResult r;
     r.reward = terms_.total;
-    r.done = tracker_.all_avs_gone();
+    r.done = model_.done();
     r.truncated = !r.done && metrics_.steps >= config_.horizon;
     over_ = r.done || r.truncated;
     return r;
@@ -230,33 +169,27 @@ class RampEnvironment {
   // ---- state -------------------------------------------------------------------------
   const observation_type& observation() const { return obs_; }
   /// The last step's reward terms (zero after reset).
-  const RewardTerms& reward_terms() const { return terms_; }
-  /// The last step's reward split over the AV slots (compute_agent_rewards; zero after reset).
+  const reward_terms_type& reward_terms() const { return terms_; }
+  /// The last step's reward split over the AV slots (zero after reset).
   const agent_rewards_type& agent_rewards() const { return agent_rewards_; }
-  const EpisodeMetrics& metrics() const { return metrics_; }
-  const StepEvents& last_events() const { return tracker_.events(); }
-  /// Lane-change commands the last apply_actions() sent to SUMO.
-  int commands_sent() const { return commands_; }
+  const metrics_type& metrics() const { return metrics_; }
+  const StepEvents& last_events() const { return model_.events(); }
   ControlMode mode() const { return config_.mode; }
-  const RampScenarioConfig& config() const { return config_; }
+  const config_type& config() const { return config_; }
   const ScenarioFiles& files() const { return files_; }
-  const slot_table_type& slots() const { return tracker_.slots(); }
+  const slot_table_type& slots() const { return model_.slots(); }
+  /// The scenario's model: its geometry and per-slot state beyond the slot table.
+  const model_type& model() const { return model_; }
   /// The simulator binary the back end runs (sumo or sumo-gui).
   std::string simulator_binary() const { return session_.binary(); }
   /// The simulation time in s (SUMO's clock: warm-up included).
   double simulation_time() const { return Backend::Simulation::getTime(); }
   /// SUMO's ID of the vehicle in `slot` ("" while empty).
-  const std::string& vehicle_id(int slot) const { return tracker_.vehicle_id(slot); }
+  const std::string& vehicle_id(int slot) const { return model_.vehicle_id(slot); }
   /// Simulation steps since reset (warm-up included).
-  int simulation_step() const { return tracker_.simulation_step(); }
+  int simulation_step() const { return model_.simulation_step(); }
   /// True after done or truncated: step() then throws until reset().
   bool episode_over() const { return over_; }
-  /// Distance along the highway at which edge highway_k starts (m).
-  double highway_edge_offset(int k) const { return tracker_.highway_edge_offset(k); }
-  /// Distance along the highway at which junction highway_j's internal lanes start (m).
-  double junction_offset(int j) const { return tracker_.junction_offset(j); }
-  /// Length of the through road as SUMO built it (m).
-  double road_length() const { return tracker_.road_length(); }
 
   /// SUMO's --seed is an int: 64-bit seeds are folded deterministically.
   static int sumo_seed(std::uint64_t seed) { return static_cast<int>(seed % 2147483647ull); }
@@ -269,7 +202,7 @@ class RampEnvironment {
 
   std::string context(const char* what) const {
     std::string c = std::string("grl::sumo: ") + what + " failed at simulation step " +
-                    std::to_string(tracker_.simulation_step());
+                    std::to_string(model_.simulation_step());
     try {
       if (Backend::Simulation::isLoaded()) c += " (t = " + std::to_string(Backend::Simulation::getTime()) + " s)";
     } catch (...) {  // the simulation may be gone: the step number still locates the error
@@ -278,22 +211,21 @@ class RampEnvironment {
   }
 
   void clear_episode() {
-    tracker_.clear();
-    metrics_ = EpisodeMetrics{};
-    terms_ = RewardTerms{};
+    model_.clear();
+    metrics_ = metrics_type{};
+    terms_ = reward_terms_type{};
     over_ = advanced_ = false;
   }
 
-  RampScenarioConfig config_;
+  config_type config_;
   SumoSession<Backend> session_;  // claimed before any file work, released last
   ScenarioFiles files_;
   std::filesystem::path errors_log_;  ///< SUMO's stderr during load and warm-up
-  tracker_type tracker_;
+  model_type model_;
   observation_type obs_{};
-  RewardTerms terms_{};
+  reward_terms_type terms_{};
   agent_rewards_type agent_rewards_ = agent_rewards_type::Zero();
-  EpisodeMetrics metrics_{};
-  int commands_ = 0;
+  metrics_type metrics_{};
   std::vector<std::string> episode_options_;
   bool started_ = false;
   bool over_ = false;

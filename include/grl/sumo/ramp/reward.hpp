@@ -2,8 +2,8 @@
 // The ramp scenario's reward, R = w_I R_I + w_AS R_AS - w_LC P_LC - w_C P_C, each term kept
 // separately (docs/semantics.md; the intention term follows the reference code's formula).
 
-#include <grl/sumo/ramp_config.hpp>
-#include <grl/sumo/slot_table.hpp>
+#include <grl/sumo/ramp/config.hpp>
+#include <grl/sumo/ramp/slot_table.hpp>
 
 #include <Eigen/Core>
 

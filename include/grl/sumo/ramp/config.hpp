@@ -1,8 +1,10 @@
 #pragma once
 // Run-time values of the ramp scenario (docs/semantics.md). Free of libsumo so that
-// configuration code and its tests build without SUMO; the adapter is <grl/sumo/ramp_env.hpp>.
+// configuration code and its tests build without SUMO; the environment is <grl/sumo/ramp/libsumo.hpp>.
 
 #include <grl/core/fields.hpp>
+#include <grl/sumo/control_mode.hpp>
+#include <grl/sumo/sumo_options.hpp>
 
 #include <array>
 #include <concepts>
@@ -12,21 +14,6 @@
 #include <vector>
 
 namespace grl::sumo {
-
-enum class ControlMode : std::uint8_t {
-  rl,          ///< training: AV lane changes come from the agent (lane-change mode 512)
-  rl_safe,     ///< testing: agent actions, lane changes restricted for safety
-  rule_based,  ///< baseline: AVs keep SUMO's LC2013 with their ramp in the route from the start
-  /// The reference code's baseline: AVs keep LC2013 (mode 1617) on the through route and
-  /// reach their ramp only when the reference router finds them in lane 0 of the edge
-  /// before it, as under RL; LC2013 does not know their destination.
-  rule_based_reference
-};
-
-/// True in the modes where SUMO's LC2013, not the agent, steers the AVs.
-constexpr bool sumo_steers_avs(ControlMode m) {
-  return m == ControlMode::rule_based || m == ControlMode::rule_based_reference;
-}
 
 struct RewardWeights {
   double intention = 3.0;       ///< w_I
@@ -60,6 +47,10 @@ struct RampScenarioConfig {
   /// takes its own off-ramp, subtracted when it leaves the highway elsewhere. The paper's
   /// reward has no exit term; the team reward and every logged reward leave it out.
   double agent_exit_bonus = 0.0;
+
+  /// m/s²: a vehicle braking harder than this counts as an emergency brake (a passenger car's
+  /// normal maximum deceleration in SUMO; its emergency deceleration is 9 m/s²).
+  double emergency_brake_decel = 4.5;
 
   // Episode.
   int warmup_steps = 100;
@@ -117,6 +108,7 @@ void for_each_field(C& c, Visitor&& v) {
   v.nested("weights", c.weights);
   v.real("agent_exit_bonus", c.agent_exit_bonus, Range::non_negative());
   v.integer("lane_change_window", c.lane_change_window, IntRange{0, 1'000'000});
+  v.real("emergency_brake_decel", c.emergency_brake_decel, Range{0.1, 100.0});  // m/s²
   v.integer("warmup_steps", c.warmup_steps, IntRange{0, 1'000'000});
   v.integer("horizon", c.horizon, IntRange{1, 100'000'000});
   v.real("step_length", c.step_length, Range{0.001, 10.0});  // s; SUMO's resolution is 1 ms
@@ -126,64 +118,6 @@ void for_each_field(C& c, Visitor&& v) {
   v.text("work_dir", c.work_dir, "a directory path");
   v.text("netconvert", c.netconvert, "a program name or path");
   v.strings("sumo_options", c.sumo_options);
-}
-
-/// A SUMO option a configuration may not give in sumo_options, and why.
-struct RefusedSumoOption {
-  std::string_view name;
-  std::string_view why;
-};
-
-/// The options grl sets itself (in ramp.sumocfg or at every load) and those that make SUMO
-/// wait, stop or count differently from what grl reads. SUMO's short names and synonyms too.
-inline constexpr std::array<RefusedSumoOption, 38> refused_sumo_options{{
-    {"-c", "grl loads its own generated ramp.sumocfg"},
-    {"--configuration-file", "grl loads its own generated ramp.sumocfg"},
-    {"-n", "grl generates the network from the scenario's geometry keys"},
-    {"--net-file", "grl generates the network from the scenario's geometry keys"},
-    {"--net", "grl generates the network from the scenario's geometry keys"},
-    {"-r", "grl generates the routes from the scenario's speeds and inflows"},
-    {"--route-files", "grl generates the routes from the scenario's speeds and inflows"},
-    {"--routes", "grl generates the routes from the scenario's speeds and inflows"},
-    {"-b", "grl starts every episode at time 0"},
-    {"--begin", "grl starts every episode at time 0"},
-    {"-e", "an episode ends by scenario.horizon; SUMO ending first would fail the run"},
-    {"--end", "an episode ends by scenario.horizon; SUMO ending first would fail the run"},
-    {"--step-length", "grl sets it from scenario.step_length"},
-    {"--seed", "grl seeds every episode from the run's seed (--seed)"},
-    {"--random", "grl seeds every episode from the run's seed (--seed)"},
-    {"-X", "grl loads with --xml-validation never"},
-    {"--xml-validation", "grl loads with --xml-validation never"},
-    {"--collision.action", "grl counts collisions with collision.action warn"},
-    {"--collision.check-junctions", "grl counts collisions with junction checks on"},
-    {"--time-to-teleport", "grl disables teleports (a teleported vehicle would leave its slot)"},
-    {"--no-step-log", "grl sets it in ramp.sumocfg"},
-    {"-W", "grl sets it in ramp.sumocfg"},
-    {"--no-warnings", "grl sets it in ramp.sumocfg"},
-    {"--duration-log.disable", "grl sets it in ramp.sumocfg"},
-    {"--remote-port", "SUMO would wait for a TraCI client and the run hang"},
-    {"--num-clients", "SUMO would wait for more TraCI clients and the run hang"},
-    {"-C", "SUMO would save its configuration and exit instead of simulating"},
-    {"--save-configuration", "SUMO would save its configuration and exit instead of simulating"},
-    {"--save-template", "SUMO would save a template and exit instead of simulating"},
-    {"--save-schema", "SUMO would save its schema and exit instead of simulating"},
-    {"-?", "SUMO would print its help and exit instead of simulating"},
-    {"--help", "SUMO would print its help and exit instead of simulating"},
-    {"-V", "SUMO would print its version and exit instead of simulating"},
-    {"--version", "SUMO would print its version and exit instead of simulating"},
-    {"-S", "grl starts sumo-gui with --start"},
-    {"--start", "grl starts sumo-gui with --start"},
-    {"-Q", "grl starts sumo-gui with --quit-on-end"},
-    {"--quit-on-end", "grl starts sumo-gui with --quit-on-end"},
-}};
-
-/// Why `option` (one element of sumo_options; "--name=value" counts as "--name") may not be
-/// given, or "" when it may.
-inline std::string_view refused_sumo_option(std::string_view option) {
-  const std::string_view name = option.substr(0, option.find('='));
-  for (const auto& r : refused_sumo_options)
-    if (r.name == name) return r.why;
-  return {};
 }
 
 /// The `paper` preset (the default).

@@ -3,26 +3,13 @@
 // the observation builder and the reward. Plain arrays: building tensors and rewards from it
 // needs no simulator, which is how the tests check them on constructed situations.
 
-#include <grl/sumo/ramp_sizes.hpp>
+#include <grl/sumo/ramp/sizes.hpp>
+#include <grl/sumo/slots.hpp>
 
 #include <array>
 #include <cstdint>
 
 namespace grl::sumo {
-
-enum class SlotStatus : std::uint8_t {
-  empty,       ///< no vehicle has taken this slot yet
-  on_highway,  ///< on a highway edge or inside a highway junction
-  left         ///< took an off-ramp or reached the highway's end: never queried again
-};
-
-/// What became of an AV's action in a step.
-enum class CommandStatus : std::uint8_t {
-  none,     ///< no action counted: no AV, inside a junction, or SUMO steers the AVs
-  kept,     ///< counted, no lane change to ask for (straight, or no lane beyond the road's edge)
-  sent,     ///< the lane change went to SUMO
-  dropped   ///< the safety filter (rl_safe) held it back
-};
 
 /// State of every node slot (HV k in slot k, AV k in slot num_hv + k, k in departure order).
 template <class Sizes>
@@ -38,6 +25,8 @@ struct SlotTable {
   std::array<std::int8_t, size> lane{};
   /// Highway edge index while on a normal highway edge, -1 inside a junction.
   std::array<std::int8_t, size> segment{};
+  /// This step: the lane changed (between two normal edges' lanes).
+  std::array<bool, size> lane_changed{};
   /// This step: the lane changed within the penalty window of the previous change.
   std::array<bool, size> lane_change_penalised{};
   /// This step: the vehicle entered a collision (P_C counts these).
@@ -48,7 +37,7 @@ struct SlotTable {
   std::array<CommandStatus, size> command{};
 
   static constexpr bool is_av(int slot) { return slot >= Sizes::num_hv; }
-  bool present(int slot) const { return status[static_cast<std::size_t>(slot)] == SlotStatus::on_highway; }
+  bool present(int slot) const { return status[static_cast<std::size_t>(slot)] == SlotStatus::on_road; }
 
   void clear() { *this = SlotTable{}; }
 };

@@ -2,7 +2,7 @@
 // Validation of RampScenarioConfig before any file is written or simulation started: the
 // field table's ranges, then what ties fields together.
 
-#include <grl/sumo/ramp_config.hpp>
+#include <grl/sumo/ramp/config.hpp>
 #include <grl/core/fields.hpp>
 
 #include <string>

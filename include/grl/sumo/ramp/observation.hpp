@@ -3,8 +3,8 @@
 // adjacency (self-loops, AV-AV, AV-HV within sensing range, optional HV-HV) and RL mask.
 
 #include <grl/graph/observation.hpp>
-#include <grl/sumo/ramp_config.hpp>
-#include <grl/sumo/slot_table.hpp>
+#include <grl/sumo/ramp/config.hpp>
+#include <grl/sumo/ramp/slot_table.hpp>
 
 #include <cmath>
 

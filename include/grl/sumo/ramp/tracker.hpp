@@ -1,14 +1,16 @@
 #pragma once
 // Follows the ramp scenario's vehicles through SUMO: gives each departing vehicle its node slot,
 // reads every slot's state after each simulation step, routes the AVs as the reference does
-// and counts collisions. RampEnvironment owns one; the back end (libsumo or TraCI) is a
+// and counts collisions. RampScenario's model owns one; the back end (libsumo or TraCI) is a
 // template parameter, so the same code drives both.
 
 #include <grl/sumo/backend.hpp>
+#include <grl/sumo/lane_change.hpp>
 #include <grl/sumo/metrics.hpp>
-#include <grl/sumo/ramp_config.hpp>
-#include <grl/sumo/road_names.hpp>
-#include <grl/sumo/slot_table.hpp>
+#include <grl/sumo/ramp/config.hpp>
+#include <grl/sumo/ramp/metrics.hpp>
+#include <grl/sumo/ramp/roads.hpp>
+#include <grl/sumo/ramp/slot_table.hpp>
 
 #include <array>
 #include <climits>
@@ -19,11 +21,6 @@
 #include <vector>
 
 namespace grl::sumo {
-
-namespace detail {
-/// Lane-change mode under RL: only TraCI requests move the AV, respecting safe gaps.
-inline constexpr int lane_change_mode_rl = 512;
-}  // namespace detail
 
 /// Slots, per-slot state and road geometry of one ramp scenario, read through `Backend`.
 template <class Sizes, SumoBackend Backend>
@@ -82,6 +79,7 @@ class VehicleTracker {
     slots_.clear();
     for (auto& id : ids_) id.clear();
     have_lane_.fill(false);
+    brakes_.clear();
     route_exit_.fill(false);
     colliding_.fill(false);
     last_change_.fill(INT_MIN / 2);
@@ -97,6 +95,7 @@ class VehicleTracker {
     events_ = StepEvents{};
     ++sim_step_;
     slots_.lane_change_penalised.fill(false);
+    slots_.lane_changed.fill(false);
     slots_.collided.fill(false);
     slots_.exit_event.fill(0);
     // Arrivals first: an arrived vehicle can no longer be queried. The *Number getters avoid
@@ -169,7 +168,7 @@ class VehicleTracker {
     (hv ? metrics.departed_hv : metrics.departed_av)++;
     const auto s = static_cast<std::size_t>(slot);
     ids_[s] = id;
-    slots_.status[s] = SlotStatus::on_highway;
+    slots_.status[s] = SlotStatus::on_road;
     slots_.ramp[s] = static_cast<std::int8_t>(ramp);
     const int mode = hv ? config.hv_lane_change_mode
                         : sumo_steers_avs(config.mode) ? config.av_rule_lane_change_mode : detail::lane_change_mode_rl;
@@ -208,6 +207,7 @@ class VehicleTracker {
       slots_.segment[s] = static_cast<std::int8_t>(r.index);
       if (have_lane_[s] && lane != slots_.lane[s]) {
         slots_.lane_change_penalised[s] = sim_step_ - last_change_[s] < config.lane_change_window;
+        slots_.lane_changed[s] = true;
         last_change_[s] = sim_step_;
       }
       slots_.lane[s] = static_cast<std::int8_t>(lane);
@@ -217,6 +217,7 @@ class VehicleTracker {
       slots_.segment[s] = -1;
     }
     slots_.speed[s] = Backend::Vehicle::getSpeed(id);
+    if (brakes_.record(slot, Backend::Vehicle::getAcceleration(id), config.emergency_brake_decel)) ++metrics.emergency_brakes;
   }
 
   /// The reference's router: an AV in lane 0 of the edge before its ramp is sent to the ramp;
@@ -274,6 +275,7 @@ class VehicleTracker {
   int hv_count_ = 0;
   int av_count_ = 0;
   int sim_step_ = 0;
+  HardBrakeCounter<num_nodes> brakes_;
   bool any_colliding_ = false;
   bool geometry_ready_ = false;
 };

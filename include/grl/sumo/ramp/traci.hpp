@@ -2,7 +2,7 @@
 // The ramp scenario through TraCI: SUMO (or sumo-gui) in a child process, the same adapter
 // code as the libsumo one. A translation unit including this one cannot use libsumo.
 
-#include <grl/sumo/ramp_environment.hpp>
+#include <grl/sumo/ramp/environment.hpp>
 #include <grl/sumo/traci_backend.hpp>
 
 namespace grl::sumo {
