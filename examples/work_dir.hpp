@@ -1,5 +1,5 @@
 #pragma once
-// Shared by examples 04, 05 and 06: the folder an example writes its files to (SUMO scenario
+// Shared by examples 04, 05, 06 and 10: the folder an example writes its files to (SUMO scenario
 // files, a checkpoint). It is GRL_EXAMPLE_WORK/<pid>, below the build tree, and is removed
 // when the program ends: each run has its own, so the same example started twice at once
 // (ctest -j with --repeat, or by hand while ctest runs) never shares a file. Keep one

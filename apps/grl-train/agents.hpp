@@ -60,31 +60,32 @@ class RulePolicy : public BaselinePolicy<N, F> {
   friend void read_checkpoint(const io::CheckpointReader& r, RulePolicy& p) { r.require_shape(p.shape_signature()); }
 };
 
-/// Every present AV requests "right" (action 2) every step: the fixed policy the reference
-/// code runs once its random warm-up is over, whatever its network has learnt.
-template <int N, int F>
-class AlwaysRightPolicy : public BaselinePolicy<N, F> {
+/// Every present AV requests action `Action` every step: always_right (the fixed policy the
+/// reference code runs once its random warm-up is over, whatever its network has learnt) and
+/// passive (the scenario's no-op: no lane change, no speed command).
+template <int N, int F, int Action, FixedString Name>
+class ConstantPolicy : public BaselinePolicy<N, F> {
  public:
   using typename BaselinePolicy<N, F>::observation_type;
   using typename BaselinePolicy<N, F>::actions_type;
 
-  explicit AlwaysRightPolicy(const AgentParameters& /*unused: nothing to learn*/) {}
+  explicit ConstantPolicy(const AgentParameters& /*unused: nothing to learn*/) {}
   actions_type act(const observation_type& s, bool /*explore*/ = true) {
     actions_type a = actions_type::Ones();
     for (int n = 0; n < N; ++n)
-      if (s.mask(n) != 0) a(n) = 2;
+      if (s.mask(n) != 0) a(n) = Action;
     return a;
   }
-  std::string shape_signature() const { return "always_right"; }
-  friend void write_checkpoint(io::CheckpointWriter&, const AlwaysRightPolicy&, bool /*with_replay*/) {}
-  friend void read_checkpoint(const io::CheckpointReader& r, AlwaysRightPolicy& p) {
+  std::string shape_signature() const { return std::string(Name.view()); }
+  friend void write_checkpoint(io::CheckpointWriter&, const ConstantPolicy&, bool /*with_replay*/) {}
+  friend void read_checkpoint(const io::CheckpointReader& r, ConstantPolicy& p) {
     r.require_shape(p.shape_signature());
   }
 };
 
-/// Uniform random actions for every present AV every step (the agents' random phase, for
-/// ever). Its stream is seeded from the run seed and checkpointed, so --resume is exact.
-template <int N, int F>
+/// Uniform random actions (of A) for every present AV every step (the agents' random phase,
+/// for ever). Its stream is seeded from the run seed and checkpointed, so --resume is exact.
+template <int N, int F, int A>
 class RandomPolicy : public BaselinePolicy<N, F> {
  public:
   using typename BaselinePolicy<N, F>::observation_type;
@@ -94,7 +95,7 @@ class RandomPolicy : public BaselinePolicy<N, F> {
   actions_type act(const observation_type& s, bool /*explore*/ = true) {
     actions_type a = actions_type::Ones();
     for (int n = 0; n < N; ++n)
-      if (s.mask(n) != 0) a(n) = static_cast<std::int32_t>(rng_.below(3));
+      if (s.mask(n) != 0) a(n) = static_cast<std::int32_t>(rng_.below(A));
     return a;
   }
   std::string shape_signature() const { return "random"; }
@@ -111,6 +112,14 @@ class RandomPolicy : public BaselinePolicy<N, F> {
  private:
   Rng rng_;
 };
+
+/// The index of the action called `name` in scenario `S`'s actions; -1 when it has none.
+template <class S>
+constexpr int action_named(std::string_view name) {
+  for (std::size_t i = 0; i < S::action_names.size(); ++i)
+    if (S::action_names[i] == name) return static_cast<int>(i);
+  return -1;
+}
 
 /// Calls `f(std::type_identity<Agent>{})` with the agent type of `algo` (one of the four) on
 /// the network architecture `Arch` with the replay policy `Replay`.
@@ -140,15 +149,21 @@ decltype(auto) with_replay(Algo algo, ReplayKind replay, F&& f) {
 template <class Env, class Network, class F>
 decltype(auto) with_policy(Algo algo, ReplayKind replay, F&& f) {
   if constexpr (std::is_same_v<Network, BaselineEntry>) {
+    using S = typename Env::scenario_type;
     constexpr int N = Env::num_nodes, Fe = Env::num_features;
+    constexpr int right = action_named<S>("right");
     switch (algo) {
       case Algo::rule:
       case Algo::rule_reference: return f(std::type_identity<RulePolicy<N, Fe>>{});
-      case Algo::always_right: return f(std::type_identity<AlwaysRightPolicy<N, Fe>>{});
-      case Algo::random: return f(std::type_identity<RandomPolicy<N, Fe>>{});
+      case Algo::always_right:
+        if constexpr (right >= 0) return f(std::type_identity<ConstantPolicy<N, Fe, right, "always_right">>{});
+        break;
+      case Algo::random: return f(std::type_identity<RandomPolicy<N, Fe, Env::num_actions>>{});
+      case Algo::passive: return f(std::type_identity<ConstantPolicy<N, Fe, S::no_op_action, "passive">>{});
       default: break;
     }
-    throw std::logic_error("with_policy: " + std::string(to_string(algo)) + " is not a baseline");
+    throw std::logic_error("with_policy: " + std::string(to_string(algo)) + " is not a baseline of scenario " +
+                           std::string(S::name));
   } else {
     return with_replay<Env, typename Network::architecture>(algo, replay, std::forward<F>(f));
   }

@@ -3,12 +3,13 @@
 // mapping with validation. A bad value is rejected before anything is written, with a
 // message naming the key, the value and the allowed range.
 
+#include "algos.hpp"
 #include "config_reader.hpp"
 #include "networks.hpp"
+#include "scenarios.hpp"
 
 #include <grl/rl/parameters.hpp>
 #include <grl/sumo/ramp/validate.hpp>
-#include <grl/sumo/ramp/config.hpp>
 
 #include <unistd.h>
 
@@ -23,19 +24,6 @@
 
 namespace grl::train {
 
-/// The four agents, then the baselines that learn nothing. rule: LC2013 AVs that know their
-/// ramp from departure; rule_reference: LC2013 AVs routed by the reference's router (the
-/// TorchGRL baseline); always_right: every AV requests "right" every step (what the
-/// reference code's AVs effectively do); random: uniform random actions every step.
-enum class Algo : std::uint8_t { dqn, double_dqn, dueling_dqn, d3qn, rule, rule_reference, always_right, random };
-
-inline constexpr std::array<std::string_view, 8> algo_names{
-    "dqn", "double_dqn", "dueling_dqn", "d3qn", "rule", "rule_reference", "always_right", "random"};
-
-/// The baselines: nothing learns, no checkpointed network.
-constexpr bool is_baseline(Algo a) { return a >= Algo::rule; }
-/// The baselines in which SUMO's LC2013, not grl, steers the AVs (actions are ignored).
-constexpr bool sumo_steers(Algo a) { return a == Algo::rule || a == Algo::rule_reference; }
 inline constexpr std::array<std::string_view, 3> preset_names{"paper", "reference_code", "tuned"};
 
 /// Who steers the AVs in a phase where grl does (the agents, always_right, random).
@@ -51,23 +39,15 @@ inline constexpr std::array<std::string_view, 2> reward_assignment_names{"team",
 enum class ReplayKind : std::uint8_t { uniform, prioritized };
 inline constexpr std::array<std::string_view, 2> replay_names{"uniform", "prioritized"};
 
-inline std::string_view to_string(Algo a) {
-  const auto i = static_cast<std::size_t>(a);
-  return i < algo_names.size() ? algo_names[i] : std::string_view("unknown");
-}
-
-inline std::optional<Algo> parse_algo(std::string_view s) {
-  for (std::size_t i = 0; i < algo_names.size(); ++i)
-    if (algo_names[i] == s) return static_cast<Algo>(i);
-  return std::nullopt;
-}
-
 /// Everything a run depends on. `config.json` in the output directory is this struct.
 struct TrainConfig {
   Algo algo = Algo::d3qn;
   std::string preset = "paper";
   AgentParameters agent{};
-  sumo::RampScenarioConfig scenario{};
+  /// The run's scenario: an index into scenario_names (the list in scenarios.hpp; 0, the
+  /// paper's ramp, by default); its configuration is the matching one of `scenarios`.
+  std::uint8_t scenario = 0;
+  ScenarioConfigs scenarios{};
   std::int64_t episodes = 150;
   std::int64_t test_episodes = 10;
   /// Control of the AVs while training and testing (ignored by rule / rule_reference, whose
@@ -101,7 +81,31 @@ void for_each_field(C& c, Visitor&& v) {
   v.choice("graph_layer", c.graph_layer, graph_layer_names);
   v.choice("replay", c.replay, replay_names);
   v.integer("seed", c.seed, IntRange::at_least(0));
-  v.nested("scenario", c.scenario);
+  visit_entry<Scenarios>(c.scenario, [&]<class S>(std::type_identity<S>) {
+    v.nested("scenario", std::get<typename S::config_type>(c.scenarios));
+  });
+}
+
+/// The configuration of scenario `Config` (one of ScenarioConfigs) in `c`.
+template <class Config>
+Config& scenario_config(TrainConfig& c) { return std::get<Config>(c.scenarios); }
+template <class Config>
+const Config& scenario_config(const TrainConfig& c) { return std::get<Config>(c.scenarios); }
+
+/// Calls `f(config)` with every scenario's configuration (the chosen one and the others).
+template <class C, class F>
+  requires std::same_as<std::remove_const_t<C>, TrainConfig>
+void for_each_scenario_config(C& c, F&& f) {
+  std::apply([&](auto&... config) { (f(config), ...); }, c.scenarios);
+}
+
+inline std::string_view scenario_name(const TrainConfig& c) { return scenario_names.at(c.scenario); }
+
+/// The seed of the chosen scenario's episodes (every episode's SUMO seed derives from it).
+inline std::uint64_t scenario_seed(const TrainConfig& c) {
+  return visit_entry<Scenarios>(c.scenario, [&]<class S>(std::type_identity<S>) {
+    return static_cast<std::uint64_t>(scenario_config<typename S::config_type>(c).seed);
+  });
 }
 
 inline std::string_view graph_layer_name(const TrainConfig& c) { return graph_layer_names.at(c.graph_layer); }
@@ -124,30 +128,39 @@ inline std::uint64_t physical_memory_bytes() {
   return static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page);
 }
 
-/// The preset's values for `algo` (docs/semantics.md).
-inline TrainConfig preset_config(std::string_view preset, Algo algo) {
+/// The preset's values for `algo` on the scenario at `scenario` (docs/semantics.md).
+inline TrainConfig preset_config(std::string_view preset, Algo algo, std::size_t scenario = 0) {
   TrainConfig c;
   c.algo = algo;
   c.preset = std::string(preset);
-  if (preset == "paper") {
-    c.scenario = sumo::paper_preset();
-  } else if (preset == "reference_code") {
+  c.scenario = static_cast<std::uint8_t>(scenario);
+  if (preset != "paper" && preset != "reference_code" && preset != "tuned")
+    throw ConfigError("preset", "preset '" + std::string(preset) +
+                                    "' is unknown; expected paper, reference_code or tuned");
+  visit_entry<Scenarios>(scenario, [&]<class S>(std::type_identity<S>) {
+    const auto& presets = S::options::presets;
+    std::string names;
+    bool known = false;
+    for (const auto p : presets) {
+      names += (names.empty() ? "" : ", ") + std::string(p);
+      known = known || p == preset;
+    }
+    if (!known)
+      throw ConfigError("preset", "preset '" + std::string(preset) + "' does not exist for scenario '" +
+                                      std::string(S::name) + "'; expected one of " + names);
+    scenario_config<typename S::config_type>(c) = S::options::preset(preset);
+  });
+  if (preset == "reference_code") {
     c.agent = reference_code_parameters(algo == Algo::dqn);
-    c.scenario = sumo::reference_code_preset();
   } else if (preset == "tuned") {
-    // The paper's scenario and test protocol; the learning set-up of docs/experiments.md:
-    // each AV learns from its own share of the reward plus an exit bonus, with a 10 s
+    // The learning set-up of docs/experiments.md: each AV learns from its own share of the
+    // reward (plus the scenario's training-only terms, the ramp's exit bonus), with a 10 s
     // horizon (γ = 0.99), a hard target copy every 1000 steps, per-AV ε and Adam at 1e-3.
-    c.scenario = sumo::paper_preset();
-    c.scenario.agent_exit_bonus = 30.0;
     c.reward_assignment = RewardAssignment::per_agent;
     c.agent.gamma = 0.99;
     c.agent.target_update_tau = 1.0;
     c.agent.exploration = ExplorationMode::per_agent;
     c.agent.learning_rate = 1e-3;
-  } else {
-    throw ConfigError("preset", "preset '" + std::string(preset) +
-                                    "' is unknown; expected paper, reference_code or tuned");
   }
   return c;
 }
@@ -161,11 +174,23 @@ inline void validate(const TrainConfig& c, const ConfigLimits& limits = {}) {
   } catch (const ParameterError& e) {
     throw config_error(e);
   }
-  try {
-    sumo::validate(c.scenario);
-  } catch (const ParameterError& e) {
-    throw config_error(e, "scenario.");
-  }
+  visit_entry<Scenarios>(c.scenario, [&]<class S>(std::type_identity<S>) {
+    try {
+      validate(scenario_config<typename S::config_type>(c));
+    } catch (const ParameterError& e) {
+      throw config_error(e, "scenario.");
+    }
+    if (!is_baseline(c.algo)) return;
+    std::string names;
+    bool known = false;
+    for (const Algo a : S::options::baselines) {
+      names += (names.empty() ? "" : ", ") + std::string(to_string(a));
+      known = known || a == c.algo;
+    }
+    if (!known)
+      throw ConfigError("algo", "algo '" + std::string(to_string(c.algo)) + "' is no baseline of scenario '" +
+                                    std::string(S::name) + "'; its baselines are " + names);
+  });
   // Only the pairs of the network list exist (self_loops, say, is the GCN's graph-blind
   // ablation: attention already weighs the node itself and SAGE has a root weight for it).
   if (network_index(c) == Networks::size)
@@ -194,14 +219,16 @@ inline void validate(const TrainConfig& c, const ConfigLimits& limits = {}) {
 struct ConfigOverrides {
   std::optional<Algo> algo;
   std::optional<std::string> preset;
+  std::optional<std::string> scenario;  ///< --scenario: a name of scenario_names
   std::optional<std::uint64_t> seed;
   std::optional<std::int64_t> episodes;
   std::optional<std::int64_t> test_episodes;
 };
 
 /// The effective configuration. Precedence: flags > file > preset(algo) > built-in defaults.
-/// The preset is chosen first (flag, else the file's "preset", else paper) because its values
-/// depend on the algorithm (the reference code's γ differs for DQN). `scenario.seed` follows
+/// The preset and the scenario are chosen first (flag, else the file's "preset" /
+/// "scenario_name", else paper / ramp) because the preset's values depend on the algorithm
+/// (the reference code's γ differs for DQN) and on the scenario (its own keys). `scenario.seed` follows
 /// `seed` unless the file sets it; `scenario.work_dir` is `default_work_dir` unless set.
 inline TrainConfig make_config(const json* file, const ConfigOverrides& flags,
                                const std::string& default_work_dir,
@@ -216,9 +243,19 @@ inline TrainConfig make_config(const json* file, const ConfigOverrides& flags,
   std::string preset = "paper";
   if (r && r->choice("preset", idx, preset_names)) preset = std::string(preset_names[idx]);
   if (flags.preset) preset = *flags.preset;
+  std::size_t scenario = 0;
+  if (r) r->choice("scenario_name", scenario, scenario_names);
+  if (flags.scenario) {
+    scenario = Scenarios::index_of(*flags.scenario);
+    if (scenario == Scenarios::size) {
+      std::string names;
+      for (const auto n : scenario_names) names += (names.empty() ? "" : ", ") + std::string(n);
+      throw ConfigError("scenario_name", "--scenario " + *flags.scenario + ": no such scenario; expected one of " + names);
+    }
+  }
 
-  TrainConfig c = preset_config(preset, algo);
-  c.scenario.work_dir = default_work_dir;
+  TrainConfig c = preset_config(preset, algo, scenario);
+  for_each_scenario_config(c, [&](auto& s) { s.work_dir = default_work_dir; });
   bool scenario_seed_set = false;
   if (r) {
     for_each_field(c, detail::JsonFieldReader(*r));
@@ -244,7 +281,7 @@ inline TrainConfig make_config(const json* file, const ConfigOverrides& flags,
     c.test_episodes = *flags.test_episodes;
   }
   c.agent.seed = c.seed;
-  if (!scenario_seed_set) c.scenario.seed = c.seed;
+  if (!scenario_seed_set) for_each_scenario_config(c, [&](auto& s) { s.seed = c.seed; });
   validate(c, limits);
   return c;
 }
@@ -273,6 +310,7 @@ inline ordered_json to_json(const TrainConfig& c) {
   ordered_json j;
   j["algo"] = std::string(to_string(c.algo));
   j["preset"] = c.preset;
+  j["scenario_name"] = std::string(scenario_name(c));
   for_each_field(c, detail::JsonFieldWriter(j));
   return j;
 }

@@ -23,7 +23,8 @@
 //   head.advantage.weight, head.advantage.bias     ... and the advantages (A x 32, A)
 //
 // `meta.json` holds a JSON object as uint8 bytes: the shape signature, algo, architecture,
-// graph_layer, N, F, A, and per layer its name, kind, widths, bias, activation and (graph
+// graph_layer, the scenario with its node features' and actions' names (in column order), N,
+// F, A, and per layer its name, kind, widths, bias, activation and (graph
 // layer) aggregation, with heads and combine (attention) or reduce, root, normalize (SAGE).
 // An example batch with grl's own Q values for it, to check a rebuilt network against:
 //
@@ -48,8 +49,8 @@
 
 namespace grl::train {
 
-/// Writes the online network of `Agent` held by `reader` as the .npz `npz`.
-template <class Agent>
+/// Writes the online network of `Agent` (on scenario `Scenario`) held by `reader` as the .npz `npz`.
+template <class Scenario, class Agent>
 void export_agent_network(const TrainConfig& cfg, const io::CheckpointReader& reader,
                           const std::filesystem::path& checkpoint, const std::filesystem::path& config_path,
                           const std::filesystem::path& npz, bool quiet) {
@@ -76,6 +77,11 @@ void export_agent_network(const TrainConfig& cfg, const io::CheckpointReader& re
   meta["architecture"] = architecture;
   meta["graph_layer"] = std::string(graph_layer_name(cfg));
   meta["head"] = std::is_same_v<typename Net::head_type, DuelingHead<Net::num_actions>> ? "dueling" : "plain";
+  meta["scenario"] = std::string(Scenario::name);
+  meta["feature_names"] = ordered_json::array();
+  for (const auto name : Scenario::feature_names) meta["feature_names"].push_back(std::string(name));
+  meta["action_names"] = ordered_json::array();
+  for (const auto name : Scenario::action_names) meta["action_names"].push_back(std::string(name));
   meta["num_nodes"] = Net::num_nodes;
   meta["num_features"] = Net::num_features;
   meta["num_actions"] = Net::num_actions;

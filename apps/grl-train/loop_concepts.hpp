@@ -9,24 +9,22 @@
 #include <concepts>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace grl::train {
 
-/// What the loop logs besides the reward, and needs for per-AV rewards: the step's four
-/// reward terms, the episode's metrics and each slot's reward share (RampEnvironment).
+/// What the loop logs besides the reward, and needs for per-AV rewards: a scenario
+/// environment (grl/sumo/scenario_environment.hpp) whose reward terms and metrics name their
+/// columns (for_each_term, for_each_metric), and each slot's reward share.
 template <class E>
 concept InstrumentedEnvironment = AgentRewardEnvironment<E> && requires(const E& e) {
-  { e.reward_terms().intention } -> std::convertible_to<double>;
-  { e.reward_terms().average_speed } -> std::convertible_to<double>;
-  { e.reward_terms().lane_change } -> std::convertible_to<double>;
-  { e.reward_terms().collision } -> std::convertible_to<double>;
+  typename E::scenario_type;
+  typename E::config_type;
+  { e.reward_terms().total } -> std::convertible_to<double>;
   { e.metrics().steps } -> std::convertible_to<std::int64_t>;
-  { e.metrics().own_ramp_exits } -> std::convertible_to<std::int64_t>;
-  { e.metrics().wrong_exits() } -> std::convertible_to<std::int64_t>;
-  { e.metrics().collisions } -> std::convertible_to<std::int64_t>;
-  { e.metrics().actions_total() } -> std::convertible_to<long>;
-  { e.metrics().commands_blocked } -> std::convertible_to<std::int64_t>;
+  for_each_term(e.reward_terms(), [](std::string_view, double) {});
+  for_each_metric(e.metrics(), [](std::string_view, const auto&) {});
   // For --trajectories: who is in a slot, what became of its command, SUMO's clock, and
   // per-episode SUMO options (the FCD output file).
   { e.vehicle_id(0) } -> std::convertible_to<std::string>;

@@ -68,9 +68,9 @@ json read_config_file(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"grl-train: train and test a graph RL agent (or the rule-based baseline) on the "
-               "SUMO ramp scenario, as in the paper"};
-  std::string algo, preset, config_file, out_dir = "grl-train-out", resume;
+  CLI::App app{"grl-train: train and test a graph RL agent (or a baseline) on a SUMO scenario: the "
+               "paper's ramp (the default) or the on-ramp merge"};
+  std::string algo, preset, scenario, config_file, out_dir = "grl-train-out", resume;
   std::int64_t seed = 0;  // signed: CLI11 would wrap -1 into an unsigned seed
   std::int64_t episodes = 0, test_episodes = 0, checkpoint_every = 50, stop_after = 0;
   bool print_config = false, quiet = false, force = false, trajectories = false, gui = false;
@@ -81,6 +81,9 @@ int main(int argc, char** argv) {
                      ->check(CLI::IsMember(algos));
   auto* o_preset = app.add_option("--preset", preset, "Value set (default paper)")
                        ->check(CLI::IsMember(presets));
+  std::vector<std::string> scenarios(scenario_names.begin(), scenario_names.end());
+  auto* o_scenario = app.add_option("--scenario", scenario, "Scenario (default ramp; the config key scenario_name)")
+                         ->check(CLI::IsMember(scenarios));
   std::vector<std::string> sets;
   app.add_option("--config", config_file, "JSON file overriding the preset (keys: see --print-config)");
   app.add_option("--set", sets,
@@ -141,6 +144,7 @@ int main(int argc, char** argv) {
     ConfigOverrides flags;
     if (*o_algo) flags.algo = parse_algo(algo);
     if (*o_preset) flags.preset = preset;
+    if (*o_scenario) flags.scenario = scenario;
     // Checked here rather than by CLI11, whose ranges print DBL_MAX in full.
     if (*o_seed && seed < 0) throw ConfigError("seed", "--seed " + std::to_string(seed) + ": expected an integer >= 0");
     if (checkpoint_every < 0)
@@ -198,9 +202,9 @@ int main(int argc, char** argv) {
       opts.resume = resume;
       if (out_dir == "grl-train-out" && !app.get_option("--out")->count())
         opts.out = std::filesystem::path(resume).parent_path();
-      if (!config_file.empty() || !sets.empty() || flags.algo || flags.preset || flags.seed)
+      if (!config_file.empty() || !sets.empty() || flags.algo || flags.preset || flags.scenario || flags.seed)
         throw ConfigError("resume", "--resume continues a run with its own config.json; "
-                                    "--config, --set, --algo, --preset and --seed are not allowed with it");
+                                    "--config, --set, --algo, --preset, --scenario and --seed are not allowed with it");
       config_file = (opts.out / "config.json").string();
     }
     if (!config_file.empty()) {
@@ -220,7 +224,7 @@ int main(int argc, char** argv) {
     // The replay's real entry size: what replay_capacity will cost when the buffer is full
     // (the largest over the scenarios, whose graphs differ in size).
     limits.bytes_per_transition = []<class... S>(EntryList<S...>) {
-      return std::max({grl::ReplayBuffer<S::sizes::num_nodes, S::sizes::num_features, float>::bytes_per_transition...});
+      return std::max({grl::ReplayBuffer<S::scenario::num_nodes, S::scenario::num_features, float>::bytes_per_transition...});
     }(Scenarios{});
     // work_dir is relative to --out (resolve_work_dir): config.json stays valid wherever the run goes.
     cfg = make_config(file ? &*file : nullptr, flags, "sumo", limits);

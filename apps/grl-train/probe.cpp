@@ -1,6 +1,7 @@
 // grl-probe: the greedy action and Q-values of a trained grl-train agent on hand-built
-// one-AV graphs of the ramp scenario (every ramp, lane and a grid of positions), to see
-// whether what it learnt depends on the state.
+// graphs of its scenario, to see whether what it learnt depends on the state: on the ramp one
+// AV for every ramp, lane and a grid of positions; on the merge a ramp AV along the
+// acceleration lane, alone and beside a main-road vehicle (whose state only the edge tells).
 //
 //   grl-probe RUN_DIR        (RUN_DIR holds config.json and checkpoint.grl)
 //
@@ -20,6 +21,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <stdexcept>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -27,34 +29,59 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
 namespace {
 
 using namespace grl::train;
 
-/// The probe's states are the ramp's; its network is any entry of the list.
-using Ramp = entry_named<Scenarios, "ramp">;
-using Environment = Ramp::environment<grl::sumo::Libsumo>;
+/// The position of the node feature called `name` in scenario `S`'s layout.
+template <class S>
+constexpr int feature(std::string_view name) {
+  for (std::size_t i = 0; i < S::feature_names.size(); ++i)
+    if (S::feature_names[i] == name) return static_cast<int>(i);
+  throw std::logic_error("grl-probe: scenario has no feature named " + std::string(name));
+}
 
-/// One AV in slot num_hv (no other vehicle): [v/vmax, x/L, lane one-hot, intention one-hot].
+/// One hand-built state: a label and the graph, the probed AV in `slot`.
 template <class Obs>
-Obs one_av(const TrainConfig& cfg, int ramp, int lane, double x, double speed_share) {
-  Obs s;
-  const int slot = Environment::num_hv;
-  s.features(slot, 0) = static_cast<float>(speed_share);
-  s.features(slot, 1) = static_cast<float>(x / cfg.scenario.highway_length);
-  s.features(slot, 2 + lane) = 1.0f;
-  s.features(slot, 2 + Environment::num_lanes + 1 + ramp) = 1.0f;
-  s.adjacency(slot, slot) = 1;
-  s.mask(slot) = 1;
-  return s;
+struct ProbeState {
+  std::string label;
+  Obs obs;
+  int slot;
+};
+
+/// Ramp: one AV in slot num_hv (no other vehicle) for every ramp, lane and a grid of
+/// positions: [v/vmax, x/L, lane one-hot, intention one-hot].
+template <class Obs>
+std::vector<ProbeState<Obs>> probe_states(std::type_identity<grl::sumo::RampScenarioConfig>, const TrainConfig& cfg) {
+  using Env = entry_named<Scenarios, "ramp">::environment<grl::sumo::Libsumo>;
+  using S = typename Env::scenario_type;
+  const auto& c = scenario_config<grl::sumo::RampScenarioConfig>(cfg);
+  std::vector<ProbeState<Obs>> out;
+  for (int ramp = 0; ramp < 2; ++ramp)
+    for (double x : {20.0, 100.0, 180.0, 220.0, 300.0, 380.0})
+      for (int lane = 0; lane < Env::num_lanes; ++lane) {
+        ProbeState<Obs> p{"", Obs{}, Env::num_hv};
+        char label[64];
+        std::snprintf(label, sizeof label, "ramp %d  x %5.0f m  lane %d", ramp + 1, x, lane);
+        p.label = label;
+        p.obs.features(p.slot, feature<S>("speed")) = 0.8f;
+        p.obs.features(p.slot, feature<S>("x")) = static_cast<float>(x / c.highway_length);
+        p.obs.features(p.slot, 2 + lane) = 1.0f;
+        p.obs.features(p.slot, feature<S>("intention_through") + 1 + ramp) = 1.0f;
+        p.obs.adjacency(p.slot, p.slot) = 1;
+        p.obs.mask(p.slot) = 1;
+        out.push_back(std::move(p));
+      }
+  return out;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"grl-probe: the greedy action and Q-values of a trained grl-train agent on one-AV graphs "
-               "of the ramp scenario"};
+  CLI::App app{"grl-probe: the greedy action and Q-values of a trained grl-train agent on hand-built "
+               "graphs of its scenario (ramp or merge)"};
   std::string run_dir;
   app.add_option("RUN_DIR", run_dir, "A grl-train output directory (config.json and checkpoint.grl)")->required();
   if (const auto status = parse_command_line(app, argc, argv)) return *status;
@@ -76,37 +103,40 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const auto probe = [&]<class Agent>(std::type_identity<Agent>) {
-      if constexpr (requires { typename Agent::network_type; }) {
-        Agent agent(cfg.agent);
-        grl::load_checkpoint(agent, dir / checkpoint_name);
-        const char* names[] = {"left", "straight", "right"};
-        // The network: the GCN's architecture (reference, self_loops), else the graph layer.
-        const std::string_view network = graph_layer_name(cfg) == graph_layer_names[0] ? architecture_name(cfg)
-                                                                                       : graph_layer_name(cfg);
-        std::printf("%s (%s, %s): one AV, speed 0.8 v_max, no other vehicle\n", std::string(to_string(cfg.algo)).c_str(),
-                    cfg.preset.c_str(), std::string(network).c_str());
-        std::printf("ramp  x (m)  lane  greedy     Q(left)  Q(straight)  Q(right)\n");
-        for (int ramp = 0; ramp < 2; ++ramp)
-          for (double x : {20.0, 100.0, 180.0, 220.0, 300.0, 380.0})
-            for (int lane = 0; lane < Environment::num_lanes; ++lane) {
-              const auto s = one_av<typename Agent::observation_type>(cfg, ramp, lane, x, 0.8);
-              const auto& q = agent.q_values(s);
-              const int slot = Environment::num_hv;
-              int best = 0;
-              for (int a = 1; a < 3; ++a)
-                if (q(slot, a) > q(slot, best)) best = a;
-              std::printf("%4d  %5.0f  %4d  %-9s %8.3f  %11.3f  %8.3f\n", ramp + 1, x, lane, names[best],
-                          static_cast<double>(q(slot, 0)), static_cast<double>(q(slot, 1)),
-                          static_cast<double>(q(slot, 2)));
-            }
-        return 0;
-      } else {
-        return 2;
-      }
-    };
-    return visit_entry<Networks>(network_index(cfg), [&]<class Network>(std::type_identity<Network>) {
-      return with_policy<Environment, Network>(cfg.algo, cfg.replay, probe);
+    return visit_entry<Scenarios>(cfg.scenario, [&]<class Entry>(std::type_identity<Entry>) {
+      using Env = typename Entry::template environment<grl::sumo::Libsumo>;
+      using S = typename Env::scenario_type;
+      const auto probe = [&]<class Agent>(std::type_identity<Agent>) {
+        if constexpr (requires { typename Agent::network_type; }) {
+          Agent agent(cfg.agent);
+          grl::load_checkpoint(agent, dir / checkpoint_name);
+          // The network: the GCN's architecture (reference, self_loops), else the graph layer.
+          const std::string_view network = graph_layer_name(cfg) == graph_layer_names[0] ? architecture_name(cfg)
+                                                                                         : graph_layer_name(cfg);
+          const auto states = probe_states<typename Agent::observation_type>(
+              std::type_identity<typename Entry::config_type>{}, cfg);
+          std::printf("%s on %s (%s, %s): %zu hand-built states\n", std::string(to_string(cfg.algo)).c_str(),
+                      std::string(S::name).c_str(), cfg.preset.c_str(), std::string(network).c_str(), states.size());
+          std::printf("%-44s %-9s", "state", "greedy");
+          for (const auto a : S::action_names) std::printf(" %10s", ("Q(" + std::string(a) + ")").c_str());
+          std::printf("\n");
+          for (const auto& p : states) {
+            const auto& q = agent.q_values(p.obs);
+            int best = 0;
+            for (int a = 1; a < S::num_actions; ++a)
+              if (q(p.slot, a) > q(p.slot, best)) best = a;
+            std::printf("%-44s %-9s", p.label.c_str(), std::string(S::action_names[static_cast<std::size_t>(best)]).c_str());
+            for (int a = 0; a < S::num_actions; ++a) std::printf(" %10.3f", static_cast<double>(q(p.slot, a)));
+            std::printf("\n");
+          }
+          return 0;
+        } else {
+          return 2;
+        }
+      };
+      return visit_entry<Networks>(network_index(cfg), [&]<class Network>(std::type_identity<Network>) {
+        return with_policy<Env, Network>(cfg.algo, cfg.replay, probe);
+      });
     });
   } catch (const grl::io::CheckpointError& e) {
     std::cerr << "grl-probe: " << e.what() << "\n";

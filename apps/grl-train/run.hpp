@@ -26,7 +26,7 @@ int Runs<Scenario, Network>::train(const TrainConfig& cfg, const RunOptions& opt
     TrainLoop<Env, Policy> loop(cfg, opts.out, opts.checkpoint_every, opts.stop_after, progress);
     loop.record_trajectories(opts.trajectories);
     if (opts.resume.empty()) {
-      prepare_new_run(cfg, opts, Env::num_av, sumo_version());
+      prepare_new_run(cfg, opts, fixed_av_count<Env>(), sumo_version());
     } else {
       loop.resume_from(opts.resume);  // before any file is touched: a bad checkpoint writes nothing
       prepare_resumed_run(cfg, opts);
@@ -54,7 +54,7 @@ void Runs<Scenario, Network>::export_network(const TrainConfig& cfg, const io::C
     throw std::logic_error("export_network: a baseline has no network");  // export_npz refuses baselines first
   } else {
     with_policy<Env, Network>(cfg.algo, cfg.replay, [&]<class Agent>(std::type_identity<Agent>) {
-      export_agent_network<Agent>(cfg, reader, checkpoint, config_path, npz, quiet);
+      export_agent_network<typename Scenario::scenario, Agent>(cfg, reader, checkpoint, config_path, npz, quiet);
     });
   }
 }

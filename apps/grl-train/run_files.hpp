@@ -60,7 +60,7 @@ inline ordered_json read_json_file(const std::filesystem::path& path) {
 
 /// meta.json for a new run. On resume the original is kept and the resume time appended.
 /// `sumo_version` comes from the libsumo linked in; `num_av` is scripts/report's denominator
-/// of the own-ramp exit rate.
+/// of the ramp's own-exit rate (-1: the scenario has no fixed AV count, and meta.json no key).
 inline ordered_json make_meta(const TrainConfig& c, const std::vector<std::string>& argv,
                               const std::string& sumo_version, int num_av) {
   ordered_json m;
@@ -71,7 +71,8 @@ inline ordered_json make_meta(const TrainConfig& c, const std::vector<std::strin
   m["algo"] = std::string(to_string(c.algo));
   m["preset"] = c.preset;
   m["seed"] = c.seed;
-  m["num_av"] = num_av;
+  m["scenario_name"] = std::string(scenario_name(c));
+  if (num_av >= 0) m["num_av"] = num_av;
   // The build: timings of runs compare only between the same compiler and -march choice.
   // Ids as CMake spells them (CMAKE_CXX_COMPILER_ID); GRL_MARCH_NATIVE comes from
   // grl_fast_target (cmake/GrlTargetOptions.cmake), null when built some other way.

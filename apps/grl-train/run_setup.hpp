@@ -80,6 +80,16 @@ inline void prepare_resumed_run(const TrainConfig& cfg, const RunOptions& opts) 
   write_json_atomic(meta_path, meta);
 }
 
+/// The AVs per episode of a scenario with a fixed count (the ramp), else -1.
+template <class Env>
+constexpr int fixed_av_count() {
+  if constexpr (requires { Env::num_av; }) {
+    return Env::num_av;
+  } else {
+    return -1;
+  }
+}
+
 /// The course of --eval for policy `Policy` on environment `Env`: the checkpoint is loaded
 /// (before anything is written), the new run's files prepared, the greedy episodes run.
 template <class Env, class Policy>
@@ -88,7 +98,7 @@ int evaluate_policy(const TrainConfig& cfg, const RunOptions& opts, const std::f
   Progress progress(Progress::detect(opts.quiet), cfg.test_episodes);
   TrainLoop<Env, Policy> loop(cfg, opts.out, 0, 0, progress);
   if (!checkpoint.empty()) loop.load_policy(checkpoint);
-  prepare_new_run(cfg, opts, Env::num_av, sumo_version);
+  prepare_new_run(cfg, opts, fixed_av_count<Env>(), sumo_version);
   const auto meta_path = opts.out / "meta.json";
   ordered_json meta = read_json_file(meta_path);
   meta["evaluates"] =

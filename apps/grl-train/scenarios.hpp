@@ -1,29 +1,77 @@
 #pragma once
 // The scenarios grl-train runs: one compile-time list, the second axis beside the networks
-// (networks.hpp). An entry names the scenario, its environment template (on a SUMO back end:
-// libsumo for training, TraCI for --gui) and its compile-time sizes; apps/CMakeLists.txt
-// generates one translation unit per scenario and network from the names below.
+// (networks.hpp). An entry names the scenario (the `scenario_name` key, --scenario), its
+// Scenario type (grl/sumo/scenario.hpp: sizes, configuration, model), the environment
+// template over it (on a SUMO back end: libsumo for training, TraCI for --gui), and what
+// grl-train offers on it: its presets' scenario values and its baselines.
+// apps/CMakeLists.txt generates one translation unit per scenario and network from the names
+// below.
 
+#include "algos.hpp"
 #include "entry_list.hpp"
 
+#include <grl/sumo/ramp/config.hpp>
 #include <grl/sumo/ramp/environment.hpp>
 #include <grl/sumo/ramp/sizes.hpp>
 
+#include <array>
+#include <cstddef>
+#include <optional>
 #include <string_view>
+#include <tuple>
 
 namespace grl::train {
 
-template <FixedString Name, template <class Sizes, class Backend> class Environment, class Sizes>
+/// What grl-train knows of a scenario besides the library's Scenario: specialised per
+/// scenario configuration type.
+///  presets     the --preset values it has (the first is the default)
+///  baselines   the baseline --algo values it runs
+///  preset(p)   its configuration under preset p (one of presets)
+template <class Config>
+struct ScenarioOptions;
+
+template <>
+struct ScenarioOptions<sumo::RampScenarioConfig> {
+  static constexpr std::array<std::string_view, 3> presets{"paper", "reference_code", "tuned"};
+  static constexpr std::array<Algo, 5> baselines{Algo::rule, Algo::rule_reference, Algo::always_right, Algo::random,
+                                                 Algo::passive};
+  static sumo::RampScenarioConfig preset(std::string_view p) {
+    if (p == "reference_code") return sumo::reference_code_preset();
+    sumo::RampScenarioConfig c = sumo::paper_preset();
+    // tuned: the paper's scenario with an exit bonus in each AV's own reward share.
+    if (p == "tuned") c.agent_exit_bonus = 30.0;
+    return c;
+  }
+};
+
+template <FixedString Name, class Scenario, template <class Sizes, class Backend> class Environment>
 struct ScenarioEntry {
   static constexpr std::string_view name = Name.view();
-  using sizes = Sizes;
+  using scenario = Scenario;
+  using config_type = typename Scenario::config_type;
+  using options = ScenarioOptions<config_type>;
   template <class Backend>
-  using environment = Environment<Sizes, Backend>;
+  using environment = Environment<typename Scenario::sizes_type, Backend>;
 };
 
 // clang-format off
 using Scenarios = EntryList<
-    ScenarioEntry<"ramp", sumo::RampEnvironment, sumo::PaperRampSizes>>;  // the paper's highway
+    ScenarioEntry<"ramp", sumo::RampScenario<sumo::PaperRampSizes>, sumo::RampEnvironment>>;  // the paper's highway
 // clang-format on
+
+/// The scenario names, in list order (the values of `scenario_name` / --scenario).
+inline constexpr std::array<std::string_view, Scenarios::size> scenario_names = Scenarios::names;
+
+namespace detail {
+template <class List>
+struct ConfigTuple;
+template <class... Entries>
+struct ConfigTuple<EntryList<Entries...>> {
+  using type = std::tuple<typename Entries::config_type...>;
+};
+}  // namespace detail
+
+/// One configuration per scenario of the list; a run uses the one its scenario_name chooses.
+using ScenarioConfigs = typename detail::ConfigTuple<Scenarios>::type;
 
 }  // namespace grl::train

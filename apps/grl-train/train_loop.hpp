@@ -54,6 +54,8 @@ class TrainLoop {
   using clock = std::chrono::steady_clock;
   using observation_type = typename Env::observation_type;
   using actions_type = typename Env::actions_type;
+  using scenario_type = typename Env::scenario_type;
+  using row_type = EpisodeRow<scenario_type>;
 
   TrainLoop(const TrainConfig& cfg, std::filesystem::path out, std::int64_t checkpoint_every,
             std::int64_t stop_after, Progress& progress)
@@ -140,7 +142,7 @@ class TrainLoop {
   /// -1 when training completed, else the exit status (stopped by a signal or --stop-after).
   int train(sumo::ControlMode mode) {
     const auto t0 = clock::now();
-    const auto columns = episode_columns();
+    const auto columns = episode_columns<scenario_type>();
     io::MetricsLog log = resumed_ ? io::MetricsLog(out_, "train", columns,
                                                    io::Resume{static_cast<std::size_t>(state_.train_done)})
                                   : io::MetricsLog(out_, "train", columns);
@@ -151,7 +153,7 @@ class TrainLoop {
     const auto start = clock::now();
     while (state_.train_done < cfg_.episodes) {
       const std::int64_t e = state_.train_done + 1;
-      const EpisodeRow row = episode<true>(*env, e, episode_seed(cfg_.scenario.seed, Phase::training, e));
+      const row_type row = episode<true>(*env, e, episode_seed(scenario_seed(cfg_), Phase::training, e));
       const auto t_io = clock::now();
       log.write(row_values(row));
       state_.timing.io += seconds(t_io, clock::now());
@@ -170,7 +172,7 @@ class TrainLoop {
   }
 
   int test(sumo::ControlMode mode) {
-    io::MetricsLog log(out_, "test", episode_columns());  // the test phase always runs whole
+    io::MetricsLog log(out_, "test", episode_columns<scenario_type>());  // the test phase always runs whole
     std::optional<Env> env;
     env.emplace(scenario(mode), simulator_);
     const auto start = clock::now();
@@ -181,7 +183,7 @@ class TrainLoop {
         env->set_episode_options({"--fcd-output", std::filesystem::absolute(trajectory_dir / "fcd.xml").string()});
         recorder_.begin();
       }
-      const EpisodeRow row = episode<false>(*env, e, episode_seed(cfg_.scenario.seed, Phase::testing, e));
+      const row_type row = episode<false>(*env, e, episode_seed(scenario_seed(cfg_), Phase::testing, e));
       if (trajectories_) write_text_atomic(trajectory_dir / "actions.csv", recorder_.csv());
       const auto t_io = clock::now();
       log.write(row_values(row));
@@ -195,7 +197,7 @@ class TrainLoop {
   /// The library's episode loop sees the clock and the reward terms through this hook.
   struct EpisodeHook {
     Timing& t;
-    EpisodeRow& row;
+    row_type& row;
     const Env& env;
     clock::time_point prev;
     ActionRecorder<Env>* recorder;  ///< null: no trajectories
@@ -212,11 +214,7 @@ class TrainLoop {
     void after_step(const StepResult&) {
       lap(t.sumo);
       if (recorder) recorder->after_step(env);
-      const auto& terms = env.reward_terms();
-      row.reward_intention += terms.intention;
-      row.reward_speed += terms.average_speed;
-      row.penalty_lane_change += terms.lane_change;
-      row.penalty_collision += terms.collision;
+      row.add_terms(env.reward_terms());
     }
     void after_observe() { lap(t.observe); }
   };
@@ -224,10 +222,10 @@ class TrainLoop {
   /// One episode: a learning one (training) or a greedy one (testing, --eval), which compiles
   /// no learning, so the units that only evaluate hold no update.
   template <bool Learn>
-  EpisodeRow episode(Env& env, std::int64_t number, std::uint64_t seed) {
+  row_type episode(Env& env, std::int64_t number, std::uint64_t seed) {
     auto& t = state_.timing;
     const auto t_start = clock::now();
-    EpisodeRow row;
+    row_type row;
     row.episode = number;
     ActionRecorder<Env>* recorder = trajectories_ && !Learn ? &recorder_ : nullptr;
     EpisodeHook hook{t, row, env, t_start, recorder};
@@ -239,17 +237,8 @@ class TrainLoop {
       row.reward = greedy_episode(policy_, env, seed, hook).total_reward;
     }
     const EpisodeStats stats = policy_.take_episode_stats();
-    const auto& m = env.metrics();
-    row.steps = m.steps;
-    row.own_ramp_exits = m.own_ramp_exits;
-    row.wrong_exits = m.wrong_exits();
-    row.collisions = m.collisions;
-    if (const long total = m.actions_total(); total > 0) {
-      row.actions_left = static_cast<double>(m.actions_requested[0]) / static_cast<double>(total);
-      row.actions_straight = static_cast<double>(m.actions_requested[1]) / static_cast<double>(total);
-      row.actions_right = static_cast<double>(m.actions_requested[2]) / static_cast<double>(total);
-    }
-    row.commands_blocked = m.commands_blocked;
+    row.steps = env.metrics().steps;
+    row.metrics = env.metrics();
     row.loss = stats.mean_loss;
     row.average_q = stats.average_q;
     row.epsilon = Learn ? policy_.epsilon() : 0.0;
@@ -260,7 +249,7 @@ class TrainLoop {
   }
 
   /// A loss or Q value that is not finite ends the run before its checkpoint is written.
-  void check_finite(const EpisodeRow& row) const {
+  void check_finite(const row_type& row) const {
     const char* what = nullptr;
     double value = 0.0;
     if (last_updates_ > 0 && !std::isfinite(row.loss)) {
@@ -318,7 +307,7 @@ class TrainLoop {
     progress_.note(buf);
   }
 
-  void report(const char* phase, const EpisodeRow& row, std::int64_t phase_total, std::int64_t done_total,
+  void report(const char* phase, const row_type& row, std::int64_t phase_total, std::int64_t done_total,
               clock::time_point start, std::int64_t this_process) {
     const double elapsed = seconds(start, clock::now());
     steps_this_phase_ = (this_process == 1 ? 0 : steps_this_phase_) + row.steps;
@@ -328,8 +317,8 @@ class TrainLoop {
                       this_process);
   }
 
-  sumo::RampScenarioConfig scenario(sumo::ControlMode mode) const {
-    sumo::RampScenarioConfig s = cfg_.scenario;
+  typename Env::config_type scenario(sumo::ControlMode mode) const {
+    typename Env::config_type s = scenario_config<typename Env::config_type>(cfg_);
     s.mode = mode;
     s.work_dir = resolve_work_dir(out_, s.work_dir);
     return s;

@@ -5,13 +5,14 @@
 //
 //   step,time,slot,vehicle,requested,applied,lane_before,lane_after,outcome
 //   step: agent step from 1; time: the fcd.xml timestep (s) of the state the action was
-//   chosen in; requested: 0 left, 1 straight, 2 right; applied: 0 when the safety filter
+//   chosen in; requested: the action's index (the ramp's 0 left, 1 straight, 2 right; the
+//   merge's 0 keep, 1 left, 2 right, 3 faster, 4 slower); applied: 0 when the safety filter
 //   (rl_safe) dropped the lane change, else 1; lanes: 0 = rightmost, lane_after -1 when the
 //   vehicle left the highway in that step; outcome: sent (the change went to SUMO), kept (no
 //   change to make: straight, or no lane beyond the road's edge) or blocked (dropped).
 //
 // The rows are the requests test.csv counts (actions_*, commands_blocked): an AV inside a
-// junction cannot act and has none, and neither has a baseline whose AVs SUMO steers.
+// junction cannot act and has none, and neither has an HV or a baseline whose AVs SUMO steers.
 
 #include <grl/sumo/slots.hpp>
 
@@ -38,7 +39,7 @@ class ActionRecorder {
     // shows the state the action was chosen in.
     time_ = env.simulation_time() - env.config().step_length;
     const auto& slots = env.slots();
-    for (int n = Env::num_hv; n < Env::num_nodes; ++n) {
+    for (int n = 0; n < Env::num_nodes; ++n) {
       const auto s = static_cast<std::size_t>(n);
       present_[s] = slots.present(n);
       lane_before_[s] = slots.lane[s];
@@ -49,7 +50,7 @@ class ActionRecorder {
   void after_step(const Env& env) {
     const auto& slots = env.slots();
     char line[160];
-    for (int n = Env::num_hv; n < Env::num_nodes; ++n) {
+    for (int n = 0; n < Env::num_nodes; ++n) {
       const auto s = static_cast<std::size_t>(n);
       const auto command = slots.command[s];
       if (!present_[s] || command == sumo::CommandStatus::none) continue;

@@ -61,7 +61,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (first != second) finding("the effective configuration changed on reading back:", first + " vs " + second);
   try {
     grl::validate(config.agent);
-    grl::sumo::validate(config.scenario);
+    grl::train::visit_entry<grl::train::Scenarios>(config.scenario, [&]<class S>(std::type_identity<S>) { grl::sumo::validate(grl::train::scenario_config<typename S::config_type>(config)); });
     const grl::Exploration exploration(config.agent);
     const grl::ConfiguredLoss loss(config.agent);
     const grl::ReplayBuffer<4, 2> replay(config.agent.replay_capacity);  // storage grows on push only

@@ -18,6 +18,8 @@ using namespace grl::train;
 
 namespace {
 
+const grl::sumo::RampScenarioConfig& ramp(const TrainConfig& c) { return scenario_config<grl::sumo::RampScenarioConfig>(c); }
+
 const ConfigLimits limits{std::uint64_t{1} << 33, 2048};  // 8 GiB: host-independent
 
 TrainConfig from_text(const std::string& text, const ConfigOverrides& flags = {}) {
@@ -60,11 +62,11 @@ TEST_CASE("no file gives the paper preset with D3QN and the run seed everywhere"
   CHECK(c.agent.random_steps == 20'000);
   CHECK(c.episodes == 150);
   CHECK(c.test_episodes == 10);
-  CHECK(c.scenario.hv_max_speed == doctest::Approx(60.0 / 3.6));
-  CHECK(c.scenario.work_dir == "w");
+  CHECK(ramp(c).hv_max_speed == doctest::Approx(60.0 / 3.6));
+  CHECK(ramp(c).work_dir == "w");
   CHECK(c.seed == 1);
   CHECK(c.agent.seed == 1);
-  CHECK(c.scenario.seed == 1);
+  CHECK(ramp(c).seed == 1);
 }
 
 TEST_CASE("reference_code preset: the reference's lr, gamma per algorithm, speeds and HV-HV edges") {
@@ -74,8 +76,8 @@ TEST_CASE("reference_code preset: the reference's lr, gamma per algorithm, speed
   const TrainConfig dqn = make_config(nullptr, f, "w", limits);
   CHECK(dqn.agent.learning_rate == 1e-3);
   CHECK(dqn.agent.gamma == 0.9);
-  CHECK(dqn.scenario.hv_max_speed == 10.0);
-  CHECK(dqn.scenario.hv_hv_edges);
+  CHECK(ramp(dqn).hv_max_speed == 10.0);
+  CHECK(ramp(dqn).hv_hv_edges);
   f.algo = Algo::double_dqn;
   CHECK(make_config(nullptr, f, "w", limits).agent.gamma == 0.99);
   // The preset may come from the file, and the algorithm chosen there decides γ.
@@ -93,17 +95,17 @@ TEST_CASE("precedence: flags over file over preset") {
       f);
   CHECK(c.seed == 7);
   CHECK(c.agent.seed == 7);
-  CHECK(c.scenario.seed == 7);  // --seed moves the simulator too
+  CHECK(ramp(c).seed == 7);  // --seed moves the simulator too
   CHECK(c.episodes == 3);
   CHECK(c.test_episodes == 0);
   CHECK(c.agent.gamma == 0.5);
   CHECK(c.agent.epsilon_start == 0.1);
   CHECK(c.agent.epsilon_end == 0.1);  // `epsilon` alone is a constant ε
-  CHECK(c.scenario.weights.collision == 2.0);
-  CHECK(c.scenario.weights.intention == 3.0);
+  CHECK(ramp(c).weights.collision == 2.0);
+  CHECK(ramp(c).weights.intention == 3.0);
   // Without --seed, an explicit scenario.seed stays.
-  CHECK(from_text(R"({"seed": 5, "scenario": {"seed": 11}})").scenario.seed == 11);
-  CHECK(from_text(R"({"seed": 5})").scenario.seed == 5);
+  CHECK(ramp(from_text(R"({"seed": 5, "scenario": {"seed": 11}})")).seed == 11);
+  CHECK(ramp(from_text(R"({"seed": 5})")).seed == 5);
 }
 
 TEST_CASE("to_json and make_config round-trip every value exactly") {
@@ -124,17 +126,17 @@ TEST_CASE("to_json and make_config round-trip every value exactly") {
   CHECK(b.agent.exploration == grl::ExplorationMode::per_agent);
   CHECK(b.agent.replay_capacity == 100'000);
   CHECK(b.agent.epsilon_end == 0.05);
-  CHECK(b.scenario.ramp_positions[1] == 333.25);
-  CHECK(b.scenario.hv_max_speed == 13.7);
-  CHECK(b.scenario.horizon == 77);
-  CHECK(b.scenario.work_dir == "/tmp/x");
-  CHECK(b.scenario.av_rule_lane_change_mode == 1621);
-  CHECK(b.scenario.netconvert == "/opt/netconvert");
+  CHECK(ramp(b).ramp_positions[1] == 333.25);
+  CHECK(ramp(b).hv_max_speed == 13.7);
+  CHECK(ramp(b).horizon == 77);
+  CHECK(ramp(b).work_dir == "/tmp/x");
+  CHECK(ramp(b).av_rule_lane_change_mode == 1621);
+  CHECK(ramp(b).netconvert == "/opt/netconvert");
   CHECK(b.train_mode == grl::sumo::ControlMode::rl_safe);
   CHECK(b.test_mode == grl::sumo::ControlMode::rl);
   CHECK(b.reward_assignment == RewardAssignment::per_agent);
   CHECK(architecture_name(b) == "self_loops");
-  CHECK(b.scenario.agent_exit_bonus == 2.5);
+  CHECK(ramp(b).agent_exit_bonus == 2.5);
 }
 
 TEST_CASE("defaults: train without, test with the safety filter, team reward, the paper's network") {
@@ -143,7 +145,7 @@ TEST_CASE("defaults: train without, test with the safety filter, team reward, th
   CHECK(c.test_mode == grl::sumo::ControlMode::rl_safe);
   CHECK(c.reward_assignment == RewardAssignment::team);
   CHECK(architecture_name(c) == "reference");
-  CHECK(c.scenario.agent_exit_bonus == 0.0);
+  CHECK(ramp(c).agent_exit_bonus == 0.0);
   check_rejected(R"({"train_mode": "rule_based"})", "train_mode", "expected one of rl, rl_safe");
   check_rejected(R"({"reward_assignment": "shared"})", "reward_assignment", "expected one of team, per_agent");
   check_rejected(R"({"architecture": "gat"})", "architecture", "expected one of reference, self_loops");
@@ -229,7 +231,7 @@ TEST_CASE("tuned preset: the paper's scenario and test protocol, the learning se
   const TrainConfig paper = make_config(nullptr, {}, "w", limits);
   CHECK(t.preset == "tuned");
   CHECK(t.reward_assignment == RewardAssignment::per_agent);
-  CHECK(t.scenario.agent_exit_bonus == 30.0);
+  CHECK(ramp(t).agent_exit_bonus == 30.0);
   CHECK(t.agent.gamma == 0.99);
   CHECK(t.agent.target_update_tau == 1.0);
   CHECK(t.agent.exploration == grl::ExplorationMode::per_agent);

@@ -27,7 +27,7 @@ const std::vector<std::string> columns{
     "episode", "reward", "reward_intention", "reward_speed", "penalty_lane_change",
     "penalty_collision", "loss", "average_q", "steps", "own_ramp_exits", "wrong_exits",
     "collisions", "actions_left", "actions_straight", "actions_right", "commands_blocked",
-    "epsilon", "wall_seconds"};
+    "emergency_brakes", "lane_changes_per_km", "mean_speed", "epsilon", "wall_seconds"};
 
 std::size_t column(const std::string& name) {
   const auto it = std::find(columns.begin(), columns.end(), name);
@@ -74,6 +74,9 @@ void check_log(const fs::path& run, const std::string& stem, std::size_t rows, b
     }
     CHECK(cell_value(cells[0]) == static_cast<double>(i));
     CHECK(cell_value(cells[column("steps")]) > 0);
+    CHECK(cell_value(cells[column("mean_speed")]) > 0);  // m/s of every vehicle on the road
+    CHECK(cell_value(cells[column("lane_changes_per_km")]) >= 0);
+    CHECK(cell_value(cells[column("emergency_brakes")]) >= 0);
     if (has_actions) {
       const double shares = cell_value(cells[column("actions_left")]) + cell_value(cells[column("actions_straight")]) +
                             cell_value(cells[column("actions_right")]);
@@ -224,8 +227,15 @@ TEST_CASE("tuned preset with --set: the per-AV set-up runs end to end and is rec
   REQUIRE_MESSAGE(probe.status == 0, probe.output);
   const auto lines = lines_of(probe.output);
   REQUIRE(lines.size() == 2 + 36);
-  CHECK(lines[0].find("d3qn (tuned, self_loops)") == 0);
-  CHECK(split(lines[2], ' ').front() == "");  // rows are right-aligned numbers
+  CHECK(lines[0].find("d3qn on ramp (tuned, self_loops): 36 hand-built states") == 0);
+  CHECK(lines[1].find("Q(left)") != std::string::npos);
+  CHECK(lines[2].rfind("ramp 1  x    20 m  lane 0", 0) == 0);  // a label, the greedy action, three Q values
+  const auto row = split(lines[2].substr(44), ' ');
+  std::vector<std::string> cells;
+  for (const auto& c : row)
+    if (!c.empty()) cells.push_back(c);
+  REQUIRE(cells.size() == 4);
+  CHECK((cells[0] == "left" || cells[0] == "straight" || cells[0] == "right"));
   const Outcome baseline = run_program(GRL_PROBE_EXE, {(dir / "nowhere").string()});
   CHECK(baseline.status == 1);
 }

@@ -23,9 +23,9 @@ struct TrafficMetrics {
   long speed_samples = 0;
 
   /// Mean speed of every vehicle on the road over the agent steps (m/s); 0 before any sample.
-  double mean_speed() const { return speed_samples > 0 ? speed_sum / static_cast<double>(speed_samples) : 0.0; }
+  constexpr double mean_speed() const { return speed_samples > 0 ? speed_sum / static_cast<double>(speed_samples) : 0.0; }
   /// AV lane changes per AV-km driven; 0 before the AVs drove any distance.
-  double lane_changes_per_km() const { return av_distance_m > 0.0 ? av_lane_changes / (av_distance_m / 1000.0) : 0.0; }
+  constexpr double lane_changes_per_km() const { return av_distance_m > 0.0 ? av_lane_changes / (av_distance_m / 1000.0) : 0.0; }
 };
 
 /// Counts hard-braking onsets per slot: a slot counts when its acceleration falls below

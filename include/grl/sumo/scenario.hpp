@@ -7,7 +7,8 @@
 // A scenario S has
 //  - compile-time sizes: S::num_nodes (N vehicle slots), S::num_features (F), S::num_actions (A);
 //  - names written once: S::name, S::feature_names (F of them: the node-feature layout the
-//    export, the probe and the docs read), S::action_names (A of them);
+//    export, the probe and the docs read), S::action_names (A of them), S::no_op_action (the
+//    action that asks for nothing: the passive baseline's);
 //  - a run-time configuration S::config_type with a field table (for_each_field), a
 //    validate() that throws grl::ParameterError, and the keys every scenario has (mode, seed,
 //    work_dir, netconvert, sumo_options, warmup_steps, horizon, step_length);
@@ -64,9 +65,11 @@ concept Scenario =
       { S::num_actions } -> std::convertible_to<int>;
       { S::feature_names[0] } -> std::convertible_to<std::string_view>;
       { S::action_names[0] } -> std::convertible_to<std::string_view>;
+      { S::no_op_action } -> std::convertible_to<int>;
     } &&
     S::feature_names.size() == static_cast<std::size_t>(S::num_features) &&
     S::action_names.size() == static_cast<std::size_t>(S::num_actions) && S::num_actions >= 2 &&
+    S::no_op_action >= 0 && S::no_op_action < S::num_actions &&
     ScenarioConfig<typename S::config_type> && std::derived_from<typename S::metrics_type, TrafficMetrics> &&
     requires(const typename S::config_type& c, const typename S::reward_terms_type& t) {
       { S::prepare_files(c) } -> std::same_as<ScenarioFiles>;

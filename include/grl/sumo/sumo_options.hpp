@@ -3,8 +3,13 @@
 // itself in every scenario's generated .sumocfg or at every load, and those that make SUMO
 // wait, stop or count differently from what grl reads.
 
+#include <grl/core/fields.hpp>
+
 #include <array>
+#include <cstddef>
+#include <string>
 #include <string_view>
+#include <vector>
 
 namespace grl::sumo {
 
@@ -64,6 +69,17 @@ inline std::string_view refused_sumo_option(std::string_view option) {
   for (const auto& r : refused_sumo_options)
     if (r.name == name) return r.why;
   return {};
+}
+
+/// What every scenario's validate() checks of its sumo_options: throws grl::ParameterError
+/// through `check` at the first element that may not be given, naming it and why.
+inline void check_sumo_options(const fields::RangeCheck& check, const std::vector<std::string>& sumo_options) {
+  for (std::size_t i = 0; i < sumo_options.size(); ++i) {
+    if (const auto why = refused_sumo_option(sumo_options[i]); !why.empty()) {
+      check.fail("sumo_options[" + std::to_string(i) + "]", "\"" + sumo_options[i] + "\"",
+                 "another option (" + std::string(why) + ")");
+    }
+  }
 }
 
 }  // namespace grl::sumo

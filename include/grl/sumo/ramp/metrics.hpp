@@ -3,6 +3,9 @@
 
 #include <grl/sumo/metrics.hpp>
 
+#include <cstdint>
+#include <limits>
+
 namespace grl::sumo {
 
 /// Episode metrics of the ramp: exits and collisions count from the episode start (warm-up
@@ -21,10 +24,32 @@ struct EpisodeMetrics : TrafficMetrics {
   /// Lane changes the rl_safe filter dropped because SUMO reported them blocked.
   long commands_blocked = 0;
 
-  int wrong_exits() const { return wrong_ramp_exits + highway_end_exits; }
+  constexpr int wrong_exits() const { return wrong_ramp_exits + highway_end_exits; }
   /// Mean speed of AVs on the highway over the agent steps (m/s); 0 before any sample.
-  double mean_av_speed() const { return av_speed_samples > 0 ? av_speed_sum / static_cast<double>(av_speed_samples) : 0.0; }
-  long actions_total() const { return actions_requested[0] + actions_requested[1] + actions_requested[2]; }
+  constexpr double mean_av_speed() const { return av_speed_samples > 0 ? av_speed_sum / static_cast<double>(av_speed_samples) : 0.0; }
+  constexpr long actions_total() const { return actions_requested[0] + actions_requested[1] + actions_requested[2]; }
 };
+
+/// The ramp's metrics by name, as grl-train's logs write them (integers stay integers):
+/// exits, collisions, the shares of the requested actions (NaN when SUMO steered the AVs),
+/// the rl_safe filter's drops, then the measures every scenario reports.
+template <class Visitor>
+constexpr void for_each_metric(const EpisodeMetrics& m, Visitor&& v) {
+  const long total = m.actions_total();
+  const auto share = [&](int a) {
+    return total > 0 ? static_cast<double>(m.actions_requested[a]) / static_cast<double>(total)
+                     : std::numeric_limits<double>::quiet_NaN();
+  };
+  v("own_ramp_exits", std::int64_t{m.own_ramp_exits});
+  v("wrong_exits", std::int64_t{m.wrong_exits()});
+  v("collisions", std::int64_t{m.collisions});
+  v("actions_left", share(0));
+  v("actions_straight", share(1));
+  v("actions_right", share(2));
+  v("commands_blocked", std::int64_t{m.commands_blocked});
+  v("emergency_brakes", std::int64_t{m.emergency_brakes});
+  v("lane_changes_per_km", m.lane_changes_per_km());
+  v("mean_speed", m.mean_speed());
+}
 
 }  // namespace grl::sumo

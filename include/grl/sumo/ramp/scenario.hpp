@@ -152,6 +152,7 @@ struct RampScenario {
   static constexpr int num_actions = 3;
   static constexpr std::array<std::string_view, num_features> feature_names = detail::ramp_feature_names<Sizes>();
   static constexpr std::array<std::string_view, num_actions> action_names{"left", "straight", "right"};
+  static constexpr int no_op_action = 1;  // straight: no lane change
 
   static ScenarioFiles prepare_files(const RampScenarioConfig& config) {
     return prepare_scenario_files(config, ScenarioCounts{Sizes::num_hv, Sizes::num_av_per_ramp, Sizes::num_lanes});
@@ -160,7 +161,7 @@ struct RampScenario {
 
 /// The ramp's reward terms by name, as the logs write them (reward = Σ weight × term).
 template <class Visitor>
-void for_each_term(const RewardTerms& t, Visitor&& v) {
+constexpr void for_each_term(const RewardTerms& t, Visitor&& v) {
   v("reward_intention", t.intention);
   v("reward_speed", t.average_speed);
   v("penalty_lane_change", t.lane_change);

@@ -3,6 +3,7 @@
 // field table's ranges, then what ties fields together.
 
 #include <grl/sumo/ramp/config.hpp>
+#include <grl/sumo/sumo_options.hpp>
 #include <grl/core/fields.hpp>
 
 #include <string>
@@ -29,12 +30,7 @@ inline void validate(const RampScenarioConfig& c) {
     check.fail("work_dir", "\"" + c.work_dir + "\"",
                "a directory path without ',' (SUMO and netconvert read their file options as comma-separated lists)");
   }
-  for (std::size_t i = 0; i < c.sumo_options.size(); ++i) {
-    if (const auto why = refused_sumo_option(c.sumo_options[i]); !why.empty()) {
-      check.fail("sumo_options[" + std::to_string(i) + "]", "\"" + c.sumo_options[i] + "\"",
-                 "another option (" + std::string(why) + ")");
-    }
-  }
+  check_sumo_options(check, c.sumo_options);
 }
 
 }  // namespace grl::sumo
