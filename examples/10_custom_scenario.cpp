@@ -32,8 +32,14 @@
 
 #include "work_dir.hpp"
 
-#include <grl/sumo.hpp>
+#include <grl/sumo.hpp>  // grl and the libsumo back end (and links grl::sumo)
+#include <grl/core/fields.hpp>
+#include <grl/sumo/files.hpp>
+#include <grl/sumo/metrics.hpp>
+#include <grl/sumo/scenario.hpp>
 #include <grl/sumo/scenario_environment.hpp>
+#include <grl/sumo/slots.hpp>
+#include <grl/sumo/sumo_options.hpp>
 
 #include <algorithm>
 #include <array>
