@@ -578,15 +578,18 @@ int main() {
   const Episode baseline = run(grl::sumo::ControlMode::rule_based, work.string(), /*print=*/false);
 
   // for_each_metric names every value once: the table below is written from it.
-  std::vector<std::pair<std::string_view, double>> rows;
-  for_each_metric(policy.metrics,
-                  [&](std::string_view key, auto value) { rows.emplace_back(key, static_cast<double>(value)); });
-  std::size_t row = 0;
+  auto named_values = [](const slow_leader::Metrics& m) {
+    std::vector<std::pair<std::string_view, double>> values;
+    for_each_metric(m, [&](std::string_view key, auto value) { values.emplace_back(key, static_cast<double>(value)); });
+    return values;
+  };
+  const auto ours = named_values(policy.metrics);
+  const auto idm = named_values(baseline.metrics);
   std::printf("%-18s %12s %12s\n", "metric", "keep_gap", "SUMO's IDM");
-  for_each_metric(baseline.metrics, [&](std::string_view key, auto value) {
-    std::printf("%-18.*s %12.4g %12.4g\n", static_cast<int>(key.size()), key.data(), rows[row++].second,
-                static_cast<double>(value));
-  });
+  for (std::size_t i = 0; i < ours.size(); ++i) {
+    std::printf("%-18.*s %12.4g %12.4g\n", static_cast<int>(ours[i].first.size()), ours[i].first.data(), ours[i].second,
+                idm[i].second);
+  }
 
   bool ok = true;
   for (const auto& [label, e] : {std::pair{"keep_gap", &policy}, std::pair{"SUMO's IDM", &baseline}}) {
