@@ -149,7 +149,7 @@ struct Metrics : grl::sumo::TrafficMetrics {
 template <class Visitor>
 void for_each_metric(const Metrics& m, Visitor&& v) {
   v("steps", m.steps);
-  v("return", m.total_reward);
+  v("reward", m.total_reward);  // the return, as grl-train's logs name it
   v("collisions", m.collisions);
   v("emergency_brakes", m.emergency_brakes);
   v("mean_speed", m.mean_speed());
