@@ -1,0 +1,34 @@
+#pragma once
+// Validation of MergeScenarioConfig before any file is written or simulation started: the
+// field table's ranges, then what ties fields together and the modes the merge has.
+
+#include <grl/core/fields.hpp>
+#include <grl/sumo/merge/config.hpp>
+
+#include <string>
+
+namespace grl::sumo {
+
+/// Throws grl::ParameterError (a std::invalid_argument) naming the first bad value and what
+/// was expected.
+inline void validate(const MergeScenarioConfig& c) {
+  const fields::RangeCheck check("grl::sumo: MergeScenarioConfig");
+  for_each_field(c, check);
+  if (c.mode == ControlMode::rule_based_reference) {
+    check.fail("mode", "rule_based_reference",
+               "rl, rl_safe or rule_based (rule_based_reference is the ramp's reference-code baseline; the merge "
+               "has no reference code)");
+  }
+  if (c.work_dir.find(',') != std::string::npos) {
+    check.fail("work_dir", "\"" + c.work_dir + "\"",
+               "a directory path without ',' (SUMO and netconvert read their file options as comma-separated lists)");
+  }
+  for (std::size_t i = 0; i < c.sumo_options.size(); ++i) {
+    if (const auto why = refused_sumo_option(c.sumo_options[i]); !why.empty()) {
+      check.fail("sumo_options[" + std::to_string(i) + "]", "\"" + c.sumo_options[i] + "\"",
+                 "another option (" + std::string(why) + ")");
+    }
+  }
+}
+
+}  // namespace grl::sumo
