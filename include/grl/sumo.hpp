@@ -4,4 +4,5 @@
 
 #include <grl/grl.hpp>
 
+#include <grl/sumo/merge/libsumo.hpp>
 #include <grl/sumo/ramp/libsumo.hpp>

@@ -1,0 +1,101 @@
+#pragma once
+// The merge's reward, R = w_s speed + w_m merges − w_c collisions − w_b brakes − w_lc changes,
+// each term kept (docs/semantics.md, "The merge scenario"), and its split over the AVs.
+
+#include <grl/sumo/merge/config.hpp>
+#include <grl/sumo/merge/slot_table.hpp>
+
+#include <Eigen/Core>
+
+#include <cstddef>
+
+namespace grl::sumo {
+
+/// One step's reward terms (unweighted) and their weighted sum.
+struct MergeRewardTerms {
+  double speed = 0.0;            ///< mean v / main limit of every vehicle in the merge zone (0 when none)
+  double merges = 0.0;           ///< ramp vehicles that reached a main lane this step
+  double collision = 0.0;        ///< vehicles that entered a collision this step
+  double emergency_brake = 0.0;  ///< hard-braking onsets this step (every vehicle)
+  double lane_change = 0.0;      ///< AV lane changes this step
+  double total = 0.0;            ///< weighted sum
+};
+
+/// True when X lies in the merge zone [acc_start − zone_before, acc_end + zone_after].
+inline bool in_merge_zone(double x, const MergeGeometry& g, const MergeScenarioConfig& c) {
+  return x >= g.acc_start - c.zone_before && x <= g.acc_end + c.zone_after;
+}
+
+/// Reward terms of the state in `slots` after a step; `new_collisions` vehicles entered a
+/// collision during it.
+template <class Sizes>
+MergeRewardTerms compute_merge_reward(const MergeSlotTable<Sizes>& slots, const MergeGeometry& geometry,
+                                      const MergeScenarioConfig& config, int new_collisions) {
+  MergeRewardTerms t;
+  int in_zone = 0;
+  for (int i = 0; i < Sizes::num_nodes; ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    t.emergency_brake += slots.hard_brake[si] ? 1.0 : 0.0;
+    if (!slots.present(i)) continue;
+    if (in_merge_zone(slots.x[si], geometry, config)) {
+      t.speed += slots.speed[si];
+      ++in_zone;
+    }
+    t.merges += slots.merged[si] ? 1.0 : 0.0;
+    t.lane_change += (slots.av[si] && slots.lane_changed[si]) ? 1.0 : 0.0;
+  }
+  if (in_zone > 0) t.speed /= in_zone * config.main_speed_limit;
+  t.collision = new_collisions;
+  const MergeRewardWeights& w = config.weights;
+  t.total = w.speed * t.speed + w.merge * t.merges - w.collision * t.collision -
+            w.emergency_brake * t.emergency_brake - w.lane_change * t.lane_change;
+  return t;
+}
+
+/// The step's team reward split over the AVs present after it, so that the shares add up to
+/// MergeRewardTerms::total (up to rounding): AV i gets its own merge, collision, brake and
+/// lane change, plus 1/n of the speed term and of the other vehicles' merges, collisions and
+/// brakes (n the AVs present; the others are HVs and vehicles that left). Every other slot gets 0.
+template <class Sizes, class Scalar>
+void compute_merge_agent_rewards(const MergeSlotTable<Sizes>& slots, const MergeGeometry& geometry,
+                                 const MergeScenarioConfig& config, Eigen::Array<Scalar, Sizes::num_nodes, 1>& out) {
+  out.setZero();
+  const MergeRewardTerms team = compute_merge_reward(slots, geometry, config, 0);
+  int avs = 0;
+  double shared_merges = 0.0, shared_collisions = 0.0, shared_brakes = 0.0;
+  for (int i = 0; i < Sizes::num_nodes; ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    if (slots.present_av(i)) {
+      ++avs;
+      continue;
+    }
+    shared_merges += slots.merged[si] ? 1.0 : 0.0;
+    shared_collisions += slots.collided[si] ? 1.0 : 0.0;
+    shared_brakes += slots.hard_brake[si] ? 1.0 : 0.0;
+  }
+  if (avs == 0) return;
+  const MergeRewardWeights& w = config.weights;
+  const double n = avs;
+  const double shared = (w.speed * team.speed + w.merge * shared_merges - w.collision * shared_collisions -
+                         w.emergency_brake * shared_brakes) / n;
+  auto one = [](bool b) { return b ? 1.0 : 0.0; };
+  for (int i = 0; i < Sizes::num_nodes; ++i) {
+    if (!slots.present_av(i)) continue;
+    const auto si = static_cast<std::size_t>(i);
+    const double own = w.merge * one(slots.merged[si]) - w.collision * one(slots.collided[si]) -
+                       w.emergency_brake * one(slots.hard_brake[si]) - w.lane_change * one(slots.lane_changed[si]);
+    out(i) = static_cast<Scalar>(shared + own);
+  }
+}
+
+/// The merge's reward terms by name, as the logs write them (reward = Σ weight × term).
+template <class Visitor>
+void for_each_term(const MergeRewardTerms& t, Visitor&& v) {
+  v("reward_speed", t.speed);
+  v("reward_merge", t.merges);
+  v("penalty_collision", t.collision);
+  v("penalty_emergency_brake", t.emergency_brake);
+  v("penalty_lane_change", t.lane_change);
+}
+
+}  // namespace grl::sumo
