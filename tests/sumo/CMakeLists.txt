@@ -9,6 +9,9 @@ if(GRL_HAVE_SUMO)
   foreach(suite network episode steady_state errors ramp_recorded)
     grl_add_doctest(sumo_${suite} SOURCES test_${suite}.cpp LIBS grl::sumo LABELS sumo)
   endforeach()
+  foreach(suite merge_episode merge_steady_state)
+    grl_add_doctest(sumo_${suite} SOURCES test_${suite}.cpp LIBS grl::sumo LABELS sumo)
+  endforeach()
   target_compile_definitions(sumo_ramp_recorded PRIVATE GRL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   # Both back ends in one process: each in its own translation unit (SUMO's headers allow one
   # API per unit), compared in a third.
