@@ -267,3 +267,33 @@ TEST_CASE("merge episodes: the same seed twice gives the same episode") {
   CHECK(a == b);
   CHECK(a != c);
 }
+
+TEST_CASE("merge densities: the rule baseline over seeds 1-5 congests more with each level, without collisions") {
+  // The table of docs/semantics.md ("The merge scenario"): run with -s to print it.
+  double previous_delay = -1.0, previous_speed = 1e9;
+  for (const MergeDensity d : densities) {
+    MergeEnv env(grl_test::merge_config("merge_baseline", d, ControlMode::rule_based));
+    double success = 0.0, delay = 0.0, speed = 0.0, throughput = 0.0, brakes = 0.0;
+    int collisions = 0, done = 0;
+    constexpr int seeds = 5;
+    for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+      done += run_checked(env, seed, false).done ? 1 : 0;
+      const auto& m = env.metrics();
+      success += m.merge_success() / seeds;
+      delay += m.ramp_delay_s() / seeds;
+      speed += m.mean_speed() / seeds;
+      throughput += m.throughput_vph() / seeds;
+      brakes += static_cast<double>(m.emergency_brakes) / seeds;
+      collisions += m.collisions;
+    }
+    MESSAGE(grl::sumo::merge_density_names[static_cast<std::size_t>(d)]
+            << ": merge success " << success << ", ramp delay " << delay << " s, mean speed " << speed
+            << " m/s, throughput " << throughput << " veh/h, emergency brakes " << brakes << ", collisions "
+            << collisions << ", done " << done << "/" << seeds);
+    CHECK(collisions == 0);
+    CHECK(delay > previous_delay);
+    CHECK(speed < previous_speed);
+    previous_delay = delay;
+    previous_speed = speed;
+  }
+}
