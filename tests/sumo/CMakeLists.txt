@@ -12,6 +12,9 @@ if(GRL_HAVE_SUMO)
   foreach(suite merge_episode merge_steady_state)
     grl_add_doctest(sumo_${suite} SOURCES test_${suite}.cpp LIBS grl::sumo LABELS sumo)
   endforeach()
+  grl_add_doctest(sumo_merge_traci
+    SOURCES test_merge_traci.cpp test_merge_libsumo_side.cpp test_merge_traci_side.cpp
+    LIBS grl::sumo grl::sumo_traci LABELS sumo)
   target_compile_definitions(sumo_ramp_recorded PRIVATE GRL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   # Both back ends in one process: each in its own translation unit (SUMO's headers allow one
   # API per unit), compared in a third.

@@ -3,6 +3,8 @@
 // a bad action, determinism.
 #include "merge_test_support.hpp"
 
+#include <grl/sumo/merge/libsumo.hpp>
+
 #include <libsumo/Edge.h>
 #include <libsumo/Lane.h>
 #include <libsumo/Vehicle.h>
@@ -18,7 +20,7 @@
 
 using grl::sumo::ControlMode;
 using grl::sumo::MergeDensity;
-using grl_test::MergeEnv;
+using MergeEnv = grl::sumo::DefaultMergeEnvironment;
 
 namespace {
 
@@ -248,24 +250,14 @@ TEST_CASE("merge actions: slower and faster set a held target speed, a bad actio
 
 TEST_CASE("merge episodes: the same seed twice gives the same episode") {
   MergeEnv env(grl_test::merge_config("merge_determinism", MergeDensity::medium));
-  auto run = [&](std::uint64_t seed) {
-    env.reset(seed);
-    grl_test::MergeRandomActions rng(11);
-    std::vector<double> trace;
-    for (;;) {
-      const grl::StepResult r = env.step(rng.next());
-      trace.push_back(r.reward);
-      trace.push_back(static_cast<double>(env.observation().features.sum()));
-      if (r.done || r.truncated) break;
-    }
-    const auto& m = env.metrics();
-    trace.insert(trace.end(), {m.ramp_delay_s(), m.mean_speed(), static_cast<double>(m.merges),
-                               static_cast<double>(m.emergency_brakes), static_cast<double>(m.commands_blocked)});
-    return trace;
-  };
-  const std::vector<double> a = run(4), b = run(4), c = run(5);
-  CHECK(a == b);
-  CHECK(a != c);
+  const grl_test::MergeEpisodeTrace a = grl_test::record_merge_episode(env, 4, 11);
+  const grl_test::MergeEpisodeTrace b = grl_test::record_merge_episode(env, 4, 11);
+  const grl_test::MergeEpisodeTrace c = grl_test::record_merge_episode(env, 5, 11);
+  CHECK(a.steps == b.steps);
+  CHECK(a.metrics.ramp_delay_s() == b.metrics.ramp_delay_s());
+  CHECK(a.metrics.mean_speed() == b.metrics.mean_speed());
+  CHECK(a.metrics.emergency_brakes == b.metrics.emergency_brakes);
+  CHECK(a.steps != c.steps);
 }
 
 TEST_CASE("merge densities: the rule baseline over seeds 1-5 congests more with each level, without collisions") {

@@ -3,9 +3,11 @@
 #include "alloc_counter.hpp"
 #include "merge_test_support.hpp"
 
+#include <grl/sumo/merge/libsumo.hpp>
+
 #include <doctest/doctest.h>
 
-using grl_test::MergeEnv;
+using MergeEnv = grl::sumo::DefaultMergeEnvironment;
 
 TEST_CASE("merge steady-state steps: our phases allocate nothing, libsumo's step is measured apart") {
   MergeEnv env(grl_test::merge_config("merge_steady_state", grl::sumo::MergeDensity::medium));

@@ -1,0 +1,14 @@
+// The TraCI side of the merge's back-end comparison (test_merge_traci.cpp): plain sumo as a child.
+#include "merge_test_support.hpp"
+
+#include <grl/sumo/merge/traci.hpp>
+
+namespace grl_test {
+
+MergeEpisodeTrace traci_merge_episode(const grl::sumo::MergeScenarioConfig& config, std::uint64_t seed,
+                                      std::uint32_t action_seed) {
+  grl::sumo::TraciMergeEnvironment<> env(config);
+  return record_merge_episode(env, seed, action_seed);
+}
+
+}  // namespace grl_test
