@@ -244,8 +244,28 @@ TEST_CASE("merge actions: slower and faster set a held target speed, a bad actio
   } catch (const std::invalid_argument& e) {
     CHECK(std::string(e.what()).find("action 5 for AV slot " + std::to_string(av)) != std::string::npos);
   }
+  CHECK(env.commands_sent() == 0);  // refused before any command went out
   a(av) = 0;
   CHECK_NOTHROW(env.step(a));  // the episode goes on
+}
+
+TEST_CASE("merge lane-change modes: AVs 512 under the agent, SUMO's default 1621 for HVs and rule-based AVs") {
+  for (const ControlMode mode : {ControlMode::rl, ControlMode::rule_based}) {
+    MergeEnv env(grl_test::merge_config("merge_modes", MergeDensity::medium, mode));
+    env.reset(1);
+    MergeEnv::actions_type keep = MergeEnv::actions_type::Zero();
+    int avs = 0, hvs = 0;
+    for (int step = 0; step < 200; ++step) env.step(keep);
+    for (int i = 0; i < MergeEnv::num_nodes; ++i) {
+      if (!env.slots().present(i)) continue;
+      const bool av = env.slots().av[static_cast<std::size_t>(i)];
+      const int expected = av && mode == ControlMode::rl ? 512 : 1621;
+      CHECK(libsumo::Vehicle::getLaneChangeMode(env.vehicle_id(i)) == expected);
+      (av ? avs : hvs)++;
+    }
+    CHECK(avs > 0);
+    CHECK(hvs > 0);
+  }
 }
 
 TEST_CASE("merge episodes: the same seed twice gives the same episode") {
