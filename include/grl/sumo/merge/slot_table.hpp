@@ -33,7 +33,8 @@ struct MergeSlotTable {
   std::array<bool, size> av{};
   std::array<bool, size> from_ramp{};  ///< departed on the ramp (merged or not)
   std::array<double, size> speed{};    ///< m/s
-  std::array<double, size> x{};        ///< m along the main road (ramp vehicles: ramp end = X of acc's start)
+  /// m along the main road; a ramp vehicle's X reaches acc's start where its ramp and junction lane end.
+  std::array<double, size> x{};
   /// The lane one-hot's index: 0 on the ramp or the acceleration lane, 1 + i on main lane i
   /// (0 the rightmost); inside a junction the last normal edge's.
   std::array<std::int8_t, size> lane{};
