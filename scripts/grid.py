@@ -3,7 +3,8 @@
 report names and colours it. scripts/sweep, scripts/report and scripts/slurm-sweep.sh all read
 this one list, so a new agent, baseline or ablation is added here and nowhere else.
 
-    python3 scripts/grid.py              the default grid, one entry per line (for shell loops)
+    python3 scripts/grid.py              the ramp's default grid, one entry per line (for shell
+                                         loops)
     python3 scripts/grid.py --all        every known entry, one per line
     python3 scripts/grid.py --args ENTRY the grl-train arguments of ENTRY, on one line
     python3 scripts/grid.py --command ENTRY SEED OUT [EXTRA]
@@ -14,12 +15,16 @@ this one list, so a new agent, baseline or ablation is added here and nowhere el
     python3 scripts/grid.py --fresh ENTRY SEED OUT [EXTRA]
                                          the same for a fresh run (--force), checkpoint or not
 
+Each form takes `--scenario NAME` first (ramp or merge; default: grl-train's, the ramp): the
+scenario's default grid, its entries only, and `--scenario NAME` in a fresh run's arguments.
+
 A grid entry is also the name of its run directory (SWEEP/<entry>/seed<N>/). It is either an
 algorithm name (`--algo NAME`) or `<agent>_<variant>` for an ablation of an agent, e.g.
 `d3qn_self_loops` = `--algo d3qn --set architecture=self_loops` (the graph-blind ablation: the
 GCN sees only self-loops). The seed, the preset and the output directory are not part of an
 entry: the caller adds them (run_args puts the pieces together, the same way for every
-runner).
+runner). Neither is the scenario (grl-train --scenario): a run directory of a merge sweep
+holds the merge's dqn; its config.json's scenario_name says which (none: the ramp).
 """
 
 import os
@@ -32,8 +37,18 @@ AGENTS = ("dqn", "double_dqn", "dueling_dqn", "d3qn")
 # Baselines learn nothing. always_right: every AV requests "right" every step (what the
 # reference code effectively ran); random: uniform random actions; rule / rule_reference:
 # SUMO's LC2013 steers the AVs (rule: the AV's ramp is in its route from departure;
-# rule_reference: routed by the reference's router).
-BASELINES = ("always_right", "random", "rule", "rule_reference")
+# rule_reference: routed by the reference's router); passive: every AV requests its no-op
+# (the ramp's straight, the merge's keep).
+BASELINES = ("always_right", "random", "rule", "rule_reference", "passive")
+
+# grl-train's scenarios (--scenario); a run's config.json names its own in scenario_name, and
+# one without it is a ramp run.
+SCENARIOS = ("ramp", "merge")
+DEFAULT_SCENARIO = "ramp"
+
+# The baselines grl-train runs in each scenario (always_right and rule_reference follow the
+# ramp's exits: grl-train refuses them on the merge).
+SCENARIO_BASELINES = {"ramp": BASELINES, "merge": ("rule", "passive", "random")}
 
 # Baselines where SUMO, not the agent, chooses lane changes: no actions are requested, so
 # their action-share columns are empty.
@@ -45,12 +60,16 @@ ABLATIONS = {
     "self_loops": ("architecture=self_loops",),
 }
 
-# grl-train's presets (--preset); scripts/sweep checks its --preset against these so a typo
-# fails before any run starts.
-PRESETS = ("paper", "reference_code", "tuned")
+# grl-train's presets (--preset) per scenario; scripts/sweep checks its --preset against
+# these so a typo fails before any run starts.
+SCENARIO_PRESETS = {"ramp": ("paper", "reference_code", "tuned"), "merge": ("paper", "tuned")}
+PRESETS = SCENARIO_PRESETS["ramp"]
 
-# The default grid: the four agents and every baseline. Ablations are opt-in (--algos).
-DEFAULT = AGENTS + BASELINES
+# The default grid per scenario: the four agents and the baselines. The ramp's leaves passive
+# out (its sweeps stay the ones they were); ablations are opt-in (--algos).
+SCENARIO_DEFAULT = {"ramp": AGENTS + ("always_right", "random", "rule", "rule_reference"),
+                    "merge": AGENTS + SCENARIO_BASELINES["merge"]}
+DEFAULT = SCENARIO_DEFAULT["ramp"]
 
 # Every entry, in the order tables and legends list them: agents, their ablations, baselines.
 ENTRIES = AGENTS + tuple(f"{a}_{v}" for v in ABLATIONS for a in AGENTS) + BASELINES
@@ -60,12 +79,13 @@ CHECKPOINT = "checkpoint.grl"
 
 # Options that define a run's configuration: grl-train refuses them with --resume (the
 # checkpointed run keeps its own config.json), so a resumed run's command line leaves them out.
-RUN_KEYS = ("--config", "--preset", "--algo", "--seed", "--set")
+RUN_KEYS = ("--config", "--preset", "--algo", "--seed", "--set", "--scenario")
 
 _AGENT_LABELS = {"dqn": "DQN", "double_dqn": "Double DQN", "dueling_dqn": "Dueling DQN",
                  "d3qn": "D3QN"}
 _BASELINE_LABELS = {"always_right": "Always right", "random": "Random",
-                    "rule": "Rule-based", "rule_reference": "Rule-based (reference router)"}
+                    "rule": "Rule-based", "rule_reference": "Rule-based (reference router)",
+                    "passive": "Passive (no-op)"}
 _VARIANT_LABELS = {"self_loops": "self-loops only"}
 
 # Agents keep matplotlib's tab10 hues of earlier reports; an ablation takes the light tab20
@@ -73,7 +93,7 @@ _VARIANT_LABELS = {"self_loops": "self-loops only"}
 _AGENT_COLOURS = {"dqn": ("tab:blue", "#aec7e8"), "double_dqn": ("tab:orange", "#ffbb78"),
                   "dueling_dqn": ("tab:green", "#98df8a"), "d3qn": ("tab:red", "#ff9896")}
 _BASELINE_COLOURS = {"always_right": "tab:olive", "random": "tab:cyan",
-                     "rule": "tab:gray", "rule_reference": "tab:brown"}
+                     "rule": "tab:gray", "rule_reference": "tab:brown", "passive": "tab:pink"}
 
 
 class UnknownEntry(ValueError):
@@ -104,6 +124,25 @@ def is_sumo_steered(entry):
     return algo(entry) in SUMO_STEERED
 
 
+def scenario_entries(scenario):
+    """The entries grl-train runs in `scenario`: agents, their ablations, its baselines."""
+    return tuple(e for e in ENTRIES
+                 if not is_baseline(e) or e in SCENARIO_BASELINES[scenario])
+
+
+def check_scenario(scenario, entries=()):
+    """Raises UnknownEntry for an unknown scenario or an entry it has not."""
+    if scenario not in SCENARIOS:
+        raise UnknownEntry(f"unknown scenario '{scenario}'; expected one of: "
+                           f"{', '.join(SCENARIOS)}")
+    for entry in entries:
+        parse(entry)
+        if entry not in scenario_entries(scenario):
+            raise UnknownEntry(f"the {scenario} scenario has no entry '{entry}' (grl-train "
+                               f"refuses it); expected one of: "
+                               f"{', '.join(scenario_entries(scenario))}")
+
+
 def train_args(entry):
     """The grl-train arguments that make a run of `entry` (without seed, preset or --out)."""
     a, variant = parse(entry)
@@ -129,23 +168,24 @@ def without_run_keys(extra):
     return kept
 
 
-def fresh_args(entry, seed, out, extra=(), preset=None):
+def fresh_args(entry, seed, out, extra=(), preset=None, scenario=None):
     """grl-train's arguments (after the executable) that start the run of `entry` with `seed`
-    in `out` afresh (--force): the entry's arguments, the seed, `--preset preset` when given,
-    and `extra` as it is."""
-    fresh = ["--quiet", "--out", out] + train_args(entry) + ["--seed", str(seed), "--force"]
+    in `out` afresh (--force): `--scenario scenario` when given, the entry's arguments, the
+    seed, `--preset preset` when given, and `extra` as it is."""
+    fresh = ["--quiet", "--out", out] + (["--scenario", scenario] if scenario else [])
+    fresh += train_args(entry) + ["--seed", str(seed), "--force"]
     if preset:
         fresh += ["--preset", preset]
     return fresh + list(extra)
 
 
-def run_args(entry, seed, out, extra=(), preset=None):
+def run_args(entry, seed, out, extra=(), preset=None, scenario=None):
     """grl-train's arguments for the run in `out`: when `out` holds a checkpoint the run
-    resumes from it with `extra` less its RUN_KEYS, else fresh_args."""
+    resumes from it (its scenario too) with `extra` less its RUN_KEYS, else fresh_args."""
     checkpoint = os.path.join(out, CHECKPOINT)
     if os.path.exists(checkpoint):
         return ["--quiet", "--out", out, "--resume", checkpoint] + without_run_keys(extra)
-    return fresh_args(entry, seed, out, extra, preset)
+    return fresh_args(entry, seed, out, extra, preset, scenario)
 
 
 def lock_path(out):
@@ -174,23 +214,36 @@ def linestyle(entry):
     return "-." if parse(entry)[1] else "-"
 
 
-USAGE = ("usage: grid.py [--all | --args ENTRY | --command ENTRY SEED OUT [EXTRA]"
-         " | --fresh ENTRY SEED OUT [EXTRA]]")
+USAGE = ("usage: grid.py [--scenario NAME] [--all | --args ENTRY | --command ENTRY SEED OUT"
+         " [EXTRA] | --fresh ENTRY SEED OUT [EXTRA]]")
 
 
 def main(argv):
     if argv in (["-h"], ["--help"]):
         print(USAGE)
-        print(__doc__.split("\n\n", 2)[1])  # the commands' paragraph
+        print("\n\n".join(__doc__.split("\n\n")[1:3]))  # the commands' paragraphs
         return 0
+    scenario = None
+    if argv[:1] == ["--scenario"]:
+        if len(argv) < 2:
+            print("grid: --scenario: expected a scenario name", file=sys.stderr)
+            return 2
+        scenario, argv = argv[1], argv[2:]
+        try:
+            check_scenario(scenario)
+        except UnknownEntry as e:
+            print(f"grid: --scenario: {e}", file=sys.stderr)
+            return 2
     if not argv:
-        print("\n".join(DEFAULT))
+        print("\n".join(SCENARIO_DEFAULT[scenario or DEFAULT_SCENARIO]))
         return 0
     if argv == ["--all"]:
-        print("\n".join(ENTRIES))
+        print("\n".join(scenario_entries(scenario) if scenario else ENTRIES))
         return 0
     if len(argv) == 2 and argv[0] == "--args":
         try:
+            if scenario:
+                check_scenario(scenario, [argv[1]])
             print(shlex.join(train_args(argv[1])))
         except UnknownEntry as e:
             print(f"grid: --args: {e}", file=sys.stderr)
@@ -200,6 +253,8 @@ def main(argv):
         entry, seed, out = argv[1:4]
         try:
             parse(entry)
+            if scenario:
+                check_scenario(scenario, [entry])
             if not (seed.isascii() and seed.isdigit()):
                 raise ValueError(f"seed '{seed}': expected a non-negative integer")
         except ValueError as e:  # UnknownEntry or a bad seed
@@ -211,7 +266,7 @@ def main(argv):
             print(f"grid: {argv[0]}: EXTRA {argv[4]!r}: {e}", file=sys.stderr)
             return 2
         how = fresh_args if argv[0] == "--fresh" else run_args
-        print(shlex.join(how(entry, int(seed), out, extra)))
+        print(shlex.join(how(entry, int(seed), out, extra, scenario=scenario)))
         return 0
     print(USAGE, file=sys.stderr)
     print(f"grid: unexpected arguments: {' '.join(argv)}", file=sys.stderr)

@@ -3,17 +3,19 @@
 config.json against grl-train's --print-config of the command line that starts it afresh.
 scripts/sweep and scripts/slurm-sweep.sh both take the rule from here.
 
-    python3 scripts/run_config.py GRL_TRAIN ENTRY SEED OUT [EXTRA]
+    python3 scripts/run_config.py [--scenario NAME] GRL_TRAIN ENTRY SEED OUT [EXTRA]
         prints why the run in OUT is stale, one line (`episodes is 3 in its config.json, 4
         in this sweep`), nothing when OUT holds no finished or interrupted run or one made
         with this configuration; exit 0 either way. EXTRA: more grl-train options, one string
-        in shell syntax, as for grid.py --command. Exit 2 with a message when the
+        in shell syntax, as for grid.py --command; --scenario NAME: the run's grl-train
+        --scenario (default: grl-train's, the ramp). Exit 2 with a message when the
         configuration cannot be printed (grl-train missing, or refusing the command line).
 
 The comparison leaves out scenario.work_dir (the run's own directory, which moves with the
 sweep) and scenario.netconvert (where the tool is found). A resumed run takes --episodes and
 --test-episodes from its command line, so those two keys count for an interrupted run only
-when the command line leaves them out. A run without a config.json is stale.
+when the command line leaves them out. A run without a config.json is stale. The scenario
+counts as every key does (scenario_name); a config.json without one is a ramp run's.
 """
 
 import json
@@ -87,11 +89,15 @@ def stale(out, fresh, extra):
         return f"its config.json is unreadable ({e})"
     if not isinstance(have, dict):
         return "its config.json is no JSON object"
+    have.setdefault("scenario_name", grid.DEFAULT_SCENARIO)  # none: a ramp run
     ignore = set(RUN_LOCAL_KEYS)
     if not done:  # resumed
         given = {a.split("=", 1)[0] for a in extra}
         ignore |= {key for key, option in RESUME_KEYS.items() if option in given}
-    found = first_difference(have, print_config(list(fresh)), ignore)
+    want = print_config(list(fresh))
+    if isinstance(want, dict):
+        want.setdefault("scenario_name", grid.DEFAULT_SCENARIO)
+    found = first_difference(have, want, ignore)
     if not found:
         return None
     key, (a, b) = found[0], (v if v is ABSENT else json.dumps(v) for v in found[1:])
@@ -106,13 +112,20 @@ def main(argv):
     if argv in (["-h"], ["--help"]):
         print(__doc__.split("\n\n")[1])
         return 0
+    scenario = None
+    if argv[:1] == ["--scenario"] and len(argv) > 1:
+        scenario, argv = argv[1], argv[2:]
     if len(argv) not in (4, 5):
-        print("usage: run_config.py GRL_TRAIN ENTRY SEED OUT [EXTRA]", file=sys.stderr)
+        print("usage: run_config.py [--scenario NAME] GRL_TRAIN ENTRY SEED OUT [EXTRA]",
+              file=sys.stderr)
         return 2
     exe, entry, seed, out = argv[:4]
     try:
+        if scenario:
+            grid.check_scenario(scenario, [entry])
         extra = shlex.split(argv[4]) if len(argv) == 5 else []
-        why = stale(out, [exe] + grid.fresh_args(entry, int(seed), out, extra), extra)
+        fresh = grid.fresh_args(entry, int(seed), out, extra, scenario=scenario)
+        why = stale(out, [exe] + fresh, extra)
     except (ValueError, CannotCompare) as e:  # a bad entry, seed or EXTRA; no configuration
         print(f"run_config: {e}", file=sys.stderr)
         return 2

@@ -12,13 +12,18 @@
 #   done
 #   SWEEP=runs/tuned EXTRA='--preset tuned --set "scenario.hv_inflow=0.2"' \
 #     sbatch --array=1-5 scripts/slurm-sweep.sh
+#   SCENARIO=merge SWEEP=runs/merge sbatch --array=1-3 scripts/slurm-sweep.sh   # the merge
 # Outputs: SWEEP (default sweep/) and slurm-grl-<job>_<task>.out in the submit directory;
 # .gitignore ignores both in the repository's root.
 #
 # Environment:
 #   SWEEP      output directory, default sweep; run directories are SWEEP/<entry>/seed<N>/
-#   ALGOS      grid entries, space-separated; default `python3 scripts/grid.py`: the four
-#              agents and every baseline (ablations such as d3qn_self_loops on request)
+#   SCENARIO   grl-train's --scenario of fresh runs, ramp or merge; default empty:
+#              grl-train's, the ramp. It picks the default ALGOS and the entries allowed
+#   ALGOS      grid entries, space-separated; default `python3 scripts/grid.py --scenario
+#              SCENARIO`: the four agents and the scenario's baselines (ramp: always_right
+#              random rule rule_reference; merge: rule passive random; ablations such as
+#              d3qn_self_loops and the ramp's passive on request)
 #   EXTRA      more grl-train options, one string in shell syntax: quotes group words
 #              (split by Python's shlex, never evaluated)
 #   GRL_TRAIN  the grl-train executable; default grl-train on PATH, else
@@ -34,10 +39,12 @@
 # commas, so an EXTRA with a comma goes in the environment instead).
 #
 # Before the first run the task checks its setup and stops with one message and exit 2 when
-# grl-train, grid.py or python3 is missing, an entry is unknown or EXTRA does not parse.
+# grl-train, grid.py or python3 is missing, the scenario or an entry is unknown (or not the
+# scenario's) or EXTRA does not parse.
 #
 # Runs: a run directory holding `done` is skipped; one with checkpoint.grl is resumed from
-# it, and then EXTRA loses --config, --preset, --algo, --seed and --set with their values
+# it, and then EXTRA loses --config, --preset, --algo, --seed, --set and --scenario with their
+# values
 # (grl-train refuses them with --resume: the run keeps its config.json); any other run starts
 # afresh with all of EXTRA (so does a stale one, see below, with RERUN_STALE=1).
 # Resubmitting the same array therefore completes an interrupted sweep; then:
@@ -53,7 +60,7 @@
 # task is compared with the configuration the task asks for now (grl-train's --print-config of
 # the fresh run's command line; scripts/run_config.py, the rule scripts/sweep applies: the
 # run's own scenario.work_dir and scenario.netconvert aside, and for a resume the episode
-# counts EXTRA gives). A run whose config.json differs, or that has none, stops the task:
+# counts EXTRA gives; the scenario counts, config.json's scenario_name). A run whose config.json differs, or that has none, stops the task:
 # one line per such run names the first differing key and both values, exit 2, nothing run.
 # So a resubmission with another EXTRA does not pass finished runs of the old one off as
 # its own. RERUN_STALE=1 starts those runs afresh (--force) instead.
@@ -113,7 +120,7 @@ fi
 [ -n "${SLURM_ARRAY_TASK_ID:-}" ] ||
   fail "SLURM_ARRAY_TASK_ID is not set: submit with sbatch --array (the task id is the seed)"
 if [ "${SLURM_EXPORT_ENV:-}" = NONE ]; then
-  fail "submitted with --export=NONE: SWEEP, ALGOS, EXTRA and GRL_TRAIN cannot reach the job," \
+  fail "submitted with --export=NONE: SWEEP, SCENARIO, ALGOS, EXTRA and GRL_TRAIN cannot reach the job," \
     "and the defaults would run the whole grid at full length; submit with sbatch's default" \
     "--export=ALL (e.g. SWEEP=dir sbatch ...) or name the settings: --export=ALL,SWEEP=dir"
 fi
@@ -136,7 +143,11 @@ elif ! exe=$(command -v grl-train); then
   fi
 fi
 
-ALGOS=${ALGOS:-$(python3 "$GRID")} || fail "$GRID failed to list the grid"
+SCENARIO=${SCENARIO:-}
+scenario=()  # grid.py's and run_config.py's --scenario, when one is set
+[ -z "$SCENARIO" ] || scenario=(--scenario "$SCENARIO")
+python3 "$GRID" "${scenario[@]}" >/dev/null || exit 2  # an unknown scenario: grid.py names it
+ALGOS=${ALGOS:-$(python3 "$GRID" "${scenario[@]}")} || fail "$GRID failed to list the grid"
 read -r -d '' -a algos <<<"$ALGOS" || true
 [ ${#algos[@]} -gt 0 ] || fail "ALGOS is empty"
 case ${RERUN_STALE:-} in
@@ -149,14 +160,14 @@ run_config=$(dirname -- "$GRID")/run_config.py
 # what is wrong), then every run left by an earlier task (run_config.py prints why it is
 # stale, nothing when it is not).
 for algo in "${algos[@]}"; do
-  python3 "$GRID" --command "$algo" "$seed" "$SWEEP/$algo/seed$seed" "$EXTRA" >/dev/null ||
+  python3 "$GRID" "${scenario[@]}" --command "$algo" "$seed" "$SWEEP/$algo/seed$seed" "$EXTRA" >/dev/null ||
     exit 2
 done
 declare -A afresh=()  # entry -> 1: its stale run starts afresh (RERUN_STALE=1)
 stale=0
 for algo in "${algos[@]}"; do
   out=$SWEEP/$algo/seed$seed
-  why=$(python3 "$run_config" "$exe" "$algo" "$seed" "$out" "$EXTRA") || exit 2
+  why=$(python3 "$run_config" "${scenario[@]}" "$exe" "$algo" "$seed" "$out" "$EXTRA") || exit 2
   if [ -z "$why" ]; then
     continue
   elif [ "${RERUN_STALE:-}" = 1 ]; then
@@ -214,7 +225,7 @@ for algo in "${algos[@]}"; do
     exec {lock}>&-
     continue
   fi
-  line=$(python3 "$GRID" "$how" "$algo" "$seed" "$out" "$EXTRA") || exit 2
+  line=$(python3 "$GRID" "${scenario[@]}" "$how" "$algo" "$seed" "$out" "$EXTRA") || exit 2
   [ -z "$caught" ] || break
   eval "args=($line)"  # shell-quoted by grid.py (shlex.join)
   cmd=("$exe" "${args[@]}")
