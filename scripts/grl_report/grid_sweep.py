@@ -6,7 +6,8 @@ import json
 import math
 import os
 
-from .sweep import MUST_AGREE, describe, entry_stats, load_sweep, lookup, versus_always_right
+from .sweep import (MUST_AGREE, by_scenario, describe, entry_stats, load_sweep, lookup,
+                    versus_always_right)
 
 
 def parse_combination(name):
@@ -39,12 +40,20 @@ def same_value(have, text):
     return have == wanted and isinstance(have, bool) == isinstance(wanted, bool)
 
 
+class Part:
+    """One scenario's runs of a combination, their numbers and the ratio to always_right."""
+
+    def __init__(self, scenario, runs):
+        self.runs = runs
+        self.stats = {entry: entry_stats(rs) for entry, rs in runs.items()}
+        self.versus, self.versus_reason = versus_always_right(runs, self.stats, scenario)
+
+
 class Combination:
     def __init__(self, name, pairs, runs, warnings):
         self.name, self.pairs, self.runs = name, pairs, runs
         self.values = dict(pairs)
-        self.stats = {entry: entry_stats(rs) for entry, rs in runs.items()}
-        self.versus, self.versus_reason = versus_always_right(runs, self.stats)
+        self.parts = {scenario: Part(scenario, part) for scenario, part in by_scenario(runs).items()}
         self.warnings = warnings
 
 
@@ -93,17 +102,22 @@ def axes(combinations):
 
 
 def disagreements(combinations):
-    """Warnings where runs disagree on a MUST_AGREE key that is no grid axis."""
+    """Warnings where one scenario's runs disagree on a MUST_AGREE key that is no grid axis."""
     grid_keys = set(axes(combinations))
+    scenarios = {s for c in combinations for s in c.parts}
     out = []
-    for key in MUST_AGREE:
-        if key in grid_keys:
-            continue
-        values = {}
-        for c in combinations:
-            for v, names in describe(c.runs, key).items():
-                values.setdefault(v, []).extend(f"{c.name}/{n}" for n in names)
-        if len(values) > 1:
-            out.append(f"the runs disagree on {key}: " + "; ".join(
-                f"`{v}`: {len(names)} runs" for v, names in values.items()))
+    for scenario in sorted(scenarios):
+        for key in MUST_AGREE:
+            if key in grid_keys:
+                continue
+            values = {}
+            for c in combinations:
+                if scenario not in c.parts:
+                    continue
+                for v, names in describe(c.parts[scenario].runs, key).items():
+                    values.setdefault(v, []).extend(f"{c.name}/{n}" for n in names)
+            if len(values) > 1:
+                out.append((f"{scenario}: " if len(scenarios) > 1 else "") +
+                           f"the runs disagree on {key}: " + "; ".join(
+                               f"`{v}`: {len(names)} runs" for v, names in values.items()))
     return out

@@ -11,8 +11,24 @@ import grid  # scripts/grid.py (on sys.path, see __init__)
 
 from .bootstrap import ratio_of_means_stat, stat
 
-DEFAULT_NUM_AV = 20  # the paper's 20 AVs; a run's meta.json may say otherwise
-ACTIONS = ("left", "straight", "right")
+DEFAULT_NUM_AV = 20  # the paper's 20 AVs on the ramp; a run's meta.json may say otherwise
+# The requested actions per scenario, in the order of their test.csv columns actions_<a>.
+SCENARIO_ACTIONS = {"ramp": ("left", "straight", "right"),
+                    "merge": ("keep", "left", "right", "faster", "slower")}
+# The task metrics of the test episodes per scenario: (key, test.csv column, scale), the mean
+# per test episode; own_ramp_exit_rate divides by meta.json's num_av. The merge's
+# merge_success is a fraction in test.csv, a percentage here.
+SCENARIO_TASK_METRICS = {
+    "ramp": (("own_ramp_exit_rate", "own_ramp_exits", None), ("wrong_exits", "wrong_exits", 1.0),
+             ("collisions", "collisions", 1.0), ("emergency_brakes", "emergency_brakes", 1.0),
+             ("lane_changes_per_km", "lane_changes_per_km", 1.0),
+             ("mean_speed", "mean_speed", 1.0)),
+    "merge": (("merge_success", "merge_success", 100.0),
+              ("throughput_vph", "throughput_vph", 1.0), ("mean_speed", "mean_speed", 1.0),
+              ("ramp_delay_s", "ramp_delay_s", 1.0), ("collisions", "collisions", 1.0),
+              ("emergency_brakes", "emergency_brakes", 1.0),
+              ("lane_changes_per_km", "lane_changes_per_km", 1.0)),
+}
 RUN_DESCRIPTION = ("preset", "test_mode", "train_mode", "reward_assignment")
 MUST_AGREE = ("preset", "test_mode")  # runs that differ here are not one experiment
 
@@ -27,6 +43,7 @@ class BadRun(ValueError):
 
 
 def read_rows(path):
+    """The rows of a CSV file as {column: float} and its columns."""
     with open(path, newline="") as f:
         reader = csv.DictReader(f)
         rows = []
@@ -35,7 +52,7 @@ def read_rows(path):
                 rows.append({k: number(v) for k, v in row.items()})
             except (ValueError, TypeError) as e:  # TypeError: a row longer than the header
                 raise BadRun(f"{path} line {reader.line_num}: {e}") from None
-        return rows
+        return rows, tuple(reader.fieldnames or ())
 
 
 def read_json(path):
@@ -70,12 +87,19 @@ class Run:
     def __init__(self, entry, seed, directory):
         self.entry, self.seed, self.dir = entry, seed, directory
         self.name = f"{entry}/seed{seed}"
-        self.train = read_rows(os.path.join(directory, "train.csv"))
+        self.train, _ = read_rows(os.path.join(directory, "train.csv"))
         test_path = os.path.join(directory, "test.csv")
-        self.test = read_rows(test_path) if os.path.exists(test_path) else []
+        self.test, self.test_columns = read_rows(test_path) if os.path.exists(test_path) \
+            else ([], ())
         self.config = read_json(os.path.join(directory, "config.json"))
         if not isinstance(self.config, dict):
             raise BadRun(f"{directory}/config.json: not a JSON object")
+        # A config.json without scenario_name is a ramp run's.
+        self.scenario = self.config.get("scenario_name", grid.DEFAULT_SCENARIO)
+        if self.scenario not in grid.SCENARIOS:
+            raise BadRun(f"{directory}/config.json: scenario_name `{self.scenario}`, expected "
+                         f"one of {', '.join(grid.SCENARIOS)}")
+        self.actions = SCENARIO_ACTIONS[self.scenario]
         self.num_av = DEFAULT_NUM_AV
         meta_path = os.path.join(directory, "meta.json")
         if os.path.exists(meta_path):
@@ -94,16 +118,12 @@ class Run:
 
     def metrics(self):
         """{metric: this seed's value} for every table number (NaN: not available)."""
-        m = {
-            "train_reward": self.train_reward(),
-            "test_reward": column_mean(self.test, "reward"),
-            "own_ramp_exit_rate": column_mean(self.test, "own_ramp_exits", 100.0 / self.num_av),
-            "wrong_exits": column_mean(self.test, "wrong_exits"),
-            "collisions": column_mean(self.test, "collisions"),
-            "commands_blocked": column_mean(self.test, "commands_blocked"),
-        }
-        shares = [column_mean(self.test, f"actions_{a}", 100.0) for a in ACTIONS]
-        for a, s in zip(ACTIONS, shares):
+        m = {"train_reward": self.train_reward(), "test_reward": column_mean(self.test, "reward")}
+        for key, column, scale in SCENARIO_TASK_METRICS[self.scenario]:
+            m[key] = column_mean(self.test, column, 100.0 / self.num_av if scale is None else scale)
+        m["commands_blocked"] = column_mean(self.test, "commands_blocked")
+        shares = [column_mean(self.test, f"actions_{a}", 100.0) for a in self.actions]
+        for a, s in zip(self.actions, shares):
             m[f"share_{a}"] = s
         m["largest_share"] = max(shares) if not any(math.isnan(s) for s in shares) else math.nan
         return m
@@ -137,10 +157,25 @@ def load_sweep(sweep, warnings):
     return runs
 
 
+def by_scenario(runs):
+    """{scenario: {entry: [Run, ...]}} of load_sweep's runs, scenarios in grid.SCENARIOS'
+    order: a sweep may hold runs of several, and their numbers never mix."""
+    out = {}
+    for scenario in grid.SCENARIOS:
+        part = {entry: [r for r in rs if r.scenario == scenario] for entry, rs in runs.items()}
+        part = {entry: rs for entry, rs in part.items() if rs}
+        if part:
+            out[scenario] = part
+    return out
+
+
 def config_mismatches(run):
     """Warnings where a run's config.json contradicts the entry its directory names."""
     out = []
     algo, variant = grid.parse(run.entry)
+    if run.entry not in grid.scenario_entries(run.scenario):
+        out.append(f"{run.name}: config.json says scenario_name `{run.scenario}`, which has no "
+                   f"`{run.entry}`")
     if run.config.get("algo", algo) != algo:
         out.append(f"{run.name}: config.json has algo `{run.config['algo']}`, the directory "
                    f"says `{algo}`")
@@ -185,18 +220,28 @@ def describe(runs, key):
 
 
 def entry_stats(rs):
+    """{metric: stat} of one entry's runs (all of one scenario)."""
     per_seed = [run.metrics() for run in rs]
     seeds = [run.seed for run in rs]
     out = {name: stat(seeds, [m[name] for m in per_seed]) for name in per_seed[0]}
     # The action the entry requests most (by its mean shares over seeds).
-    shares = {a: out[f"share_{a}"] for a in ACTIONS}
-    out["largest_action"] = (max(ACTIONS, key=lambda a: shares[a]["mean"])
+    actions = rs[0].actions
+    shares = {a: out[f"share_{a}"] for a in actions}
+    out["largest_action"] = (max(actions, key=lambda a: shares[a]["mean"])
                              if all(shares.values()) else None)
     return out
 
 
-def versus_always_right(runs, stats):
+def recorded(rs, column):
+    """Whether any of the runs' test.csv has the column: a grl-train that did not log it
+    leaves "–" in its table cell, not n/a."""
+    return any(column in run.test_columns for run in rs)
+
+
+def versus_always_right(runs, stats, scenario="ramp"):
     """{entry: stat of 100 * test reward / always_right's}; (None, reason) when not possible."""
+    if scenario != "ramp":
+        return None, f"the {scenario} scenario has no always_right"
     if "always_right" not in runs:
         return None, "always_right is not in this sweep"
     ref = stats["always_right"]["test_reward"]

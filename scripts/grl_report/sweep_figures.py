@@ -7,7 +7,12 @@ import statistics
 import grid  # scripts/grid.py (on sys.path, see __init__)
 
 from .plotting import pyplot
-from .sweep import ACTIONS, finite
+from .sweep import finite
+
+# The ramp's three actions keep their colours; the merge's keep is its no-op (grey like the
+# ramp's straight), faster and slower its longitudinal actions.
+ACTION_COLOURS = {"left": "#4c72b0", "straight": "#c8c8c8", "right": "#dd8452",
+                  "keep": "#c8c8c8", "faster": "#55a868", "slower": "#c44e52"}
 
 def per_episode(series_list, column):
     """Episode numbers and the per-episode mean and sample std over seeds (NaNs skipped)."""
@@ -54,22 +59,22 @@ def plot_curves(runs, reference, column, ylabel, title, path, with_baselines):
     plt.close(fig)
 
 
-def plot_actions(stats, path):
+def plot_actions(stats, actions, path):
+    """Stacked bars of the test shares of `actions` (the scenario's) per entry."""
     plt = pyplot()
 
     entries = list(stats)
-    colours = {"left": "#4c72b0", "straight": "#c8c8c8", "right": "#dd8452"}
     fig, ax = plt.subplots(figsize=(max(6, 0.9 * len(entries) + 2), 4.5))
     labelled = set()  # each action once in the legend
     for x, entry in enumerate(entries):
-        shares = [stats[entry][f"share_{a}"] for a in ACTIONS]
+        shares = [stats[entry][f"share_{a}"] for a in actions]
         if not all(shares):
             ax.text(x, 50, "SUMO steers" if grid.is_sumo_steered(entry) else "n/a",
                     ha="center", va="center", rotation=90, fontsize="small", color="0.4")
             continue
         bottom = 0.0
-        for a, s in zip(ACTIONS, shares):
-            ax.bar(x, s["mean"], bottom=bottom, color=colours[a], width=0.7,
+        for a, s in zip(actions, shares):
+            ax.bar(x, s["mean"], bottom=bottom, color=ACTION_COLOURS[a], width=0.7,
                    label=None if a in labelled else a)
             labelled.add(a)
             if s["mean"] >= 6:  # room for the number inside the segment

@@ -1,5 +1,6 @@
-# scripts/report on a synthetic sweep and scripts/plot-episode on a synthetic episode; they need
-# /usr/bin/python3 with matplotlib and numpy (report's bootstrap intervals).
+# scripts/report on synthetic sweeps (the ramp's, the merge's, both) and scripts/plot-episode on
+# synthetic episodes; they need /usr/bin/python3 with matplotlib and numpy (report's bootstrap
+# intervals).
 execute_process(COMMAND /usr/bin/python3 -c "import matplotlib, numpy"
   RESULT_VARIABLE _grl_no_matplotlib OUTPUT_QUIET ERROR_QUIET)
 if(_grl_no_matplotlib EQUAL 0)
@@ -15,10 +16,14 @@ if(_grl_no_matplotlib EQUAL 0)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_grid_report.py
             ${PROJECT_SOURCE_DIR}/scripts/report)
   set_tests_properties(report:grid_sweep PROPERTIES LABELS report)
+  add_test(NAME report:merge_sweep
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_merge_report.py
+            ${PROJECT_SOURCE_DIR}/scripts/report)
+  set_tests_properties(report:merge_sweep PROPERTIES LABELS report)
   add_test(NAME report:plot_episode
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_episode.py
             ${PROJECT_SOURCE_DIR}/scripts/plot-episode)
   set_tests_properties(report:plot_episode PROPERTIES LABELS report)
 else()
-  grl_missing("report:synthetic_sweep, report:warnings, report:grid_sweep and report:plot_episode are not registered: /usr/bin/python3 lacks matplotlib or numpy (Debian packages python3-matplotlib, python3-numpy)")
+  grl_missing("report:synthetic_sweep, report:warnings, report:grid_sweep, report:merge_sweep and report:plot_episode are not registered: /usr/bin/python3 lacks matplotlib or numpy (Debian packages python3-matplotlib, python3-numpy)")
 endif()

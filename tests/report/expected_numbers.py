@@ -28,21 +28,51 @@ def after_random(train, entry):
     raise AssertionError("synthetic runs always leave the random phase")
 
 
+# The field's measures, columns of the ramp's test.csv a run may lack (then None).
+FIELD = ("emergency_brakes", "lane_changes_per_km", "mean_speed")
+
+
 def per_seed(entry, train, test, num_av):
-    """{metric: value or None} of one run."""
+    """{metric: value or None} of one ramp run."""
     m = {"train_reward": statistics.mean(r["reward"] for r in after_random(train, entry))}
     if not test:
         return m | {k: None for k in ("test_reward", "own_ramp_exit_rate", "wrong_exits",
                                       "collisions", "commands_blocked", "share_left",
-                                      "share_straight", "share_right", "largest_share")}
+                                      "share_straight", "share_right", "largest_share",
+                                      *FIELD)}
     m["test_reward"] = statistics.mean(r["reward"] for r in test)
     m["own_ramp_exit_rate"] = 100 * statistics.mean(r["own_ramp_exits"] / num_av for r in test)
     for k in ("wrong_exits", "collisions", "commands_blocked"):
         m[k] = statistics.mean(r[k] for r in test)
+    for k in FIELD:
+        m[k] = statistics.mean(r[k] for r in test) if k in test[0] else None
     for a in ("left", "straight", "right"):
         cells = [r[f"actions_{a}"] for r in test]
         m[f"share_{a}"] = None if cells[0] is None else 100 * statistics.mean(cells)
     s = [m["share_left"], m["share_straight"], m["share_right"]]
+    m["largest_share"] = None if s[0] is None else max(s)
+    return m
+
+
+MERGE_MEANS = ("throughput_vph", "mean_speed", "ramp_delay_s", "collisions",
+               "emergency_brakes", "lane_changes_per_km", "commands_blocked")
+
+
+def merge_per_seed(entry, train, test):
+    """{metric: value or None} of one merge run: merge_success as a percentage, five shares."""
+    m = {"train_reward": statistics.mean(r["reward"] for r in after_random(train, entry))}
+    actions = ("keep", "left", "right", "faster", "slower")
+    if not test:
+        return m | {k: None for k in ("test_reward", "merge_success", *MERGE_MEANS,
+                                      *(f"share_{a}" for a in actions), "largest_share")}
+    m["test_reward"] = statistics.mean(r["reward"] for r in test)
+    m["merge_success"] = 100 * statistics.mean(r["merge_success"] for r in test)
+    for k in MERGE_MEANS:
+        m[k] = statistics.mean(r[k] for r in test)
+    for a in actions:
+        cells = [r[f"actions_{a}"] for r in test]
+        m[f"share_{a}"] = None if cells[0] is None else 100 * statistics.mean(cells)
+    s = [m[f"share_{a}"] for a in actions]
     m["largest_share"] = None if s[0] is None else max(s)
     return m
 

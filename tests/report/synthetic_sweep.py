@@ -1,6 +1,6 @@
 """The synthetic sweeps the report tests run scripts/report on: runs of every grid entry with
 random rows (a fixed seed), written as grl-train writes them (train.csv, test.csv, config.json,
-meta.json), and the way the tests call the script.
+meta.json) for the ramp and for the merge, and the way the tests call the script.
 """
 
 import csv
@@ -13,11 +13,21 @@ import sys
 COLUMNS = ["episode", "reward", "reward_intention", "reward_speed", "penalty_lane_change",
            "penalty_collision", "loss", "average_q", "steps", "own_ramp_exits", "wrong_exits",
            "collisions", "actions_left", "actions_straight", "actions_right", "commands_blocked",
-           "epsilon", "wall_seconds"]
+           "emergency_brakes", "lane_changes_per_km", "mean_speed", "epsilon", "wall_seconds"]
+# The ramp's columns of a grl-train that did not log the field's measures yet.
+SHORT_COLUMNS = [c for c in COLUMNS
+                 if c not in ("emergency_brakes", "lane_changes_per_km", "mean_speed")]
+MERGE_COLUMNS = ["episode", "reward", "reward_speed", "reward_merge", "penalty_collision",
+                 "penalty_emergency_brake", "penalty_lane_change", "loss", "average_q", "steps",
+                 "collisions", "emergency_brakes", "lane_changes_per_km", "mean_speed",
+                 "merge_success", "ramp_delay_s", "throughput_vph", "actions_keep",
+                 "actions_left", "actions_right", "actions_faster", "actions_slower",
+                 "commands_blocked", "epsilon", "wall_seconds"]
+MERGE_ACTIONS = ("keep", "left", "right", "faster", "slower")
 LABELS = {"dqn": "DQN", "d3qn": "D3QN", "d3qn_self_loops": "D3QN, self-loops only",
           "always_right": "Always right", "random": "Random", "rule": "Rule-based",
-          "rule_reference": "Rule-based (reference router)"}
-BASELINES = ("always_right", "random", "rule", "rule_reference")
+          "rule_reference": "Rule-based (reference router)", "passive": "Passive (no-op)"}
+BASELINES = ("always_right", "random", "rule", "rule_reference", "passive")
 SUMO_STEERED = ("rule", "rule_reference")
 # The synthetic sweep: entry -> seeds. d3qn has four seeds (a non-trivial interval) and its
 # seed 4 has no test.csv (test numbers over 3 seeds, paired with always_right on them);
@@ -25,6 +35,8 @@ SUMO_STEERED = ("rule", "rule_reference")
 SWEEP = {"dqn": [1, 2, 3], "d3qn": [1, 2, 3, 4], "d3qn_self_loops": [1, 2, 3],
          "always_right": [1, 2, 3], "random": [1], "rule": [1, 2, 3], "rule_reference": [1, 2]}
 ORDER = ["dqn", "d3qn", "d3qn_self_loops", "always_right", "random", "rule", "rule_reference"]
+# rule_reference's runs are written with SHORT_COLUMNS: their new columns show "–".
+SHORT = ("rule_reference",)
 RANDOM_STEPS = 250
 EPISODES = 6
 TEST_EPISODES = 3
@@ -32,12 +44,12 @@ B, SEED = 10000, 12345  # the report's documented bootstrap
 PNGS = ("fig5_reward.png", "fig6_loss.png", "fig7_average_q.png", "actions.png")
 
 
-def write_csv(path, rows):
+def write_csv(path, rows, columns=COLUMNS):
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(COLUMNS)
+        w.writerow(columns)
         for r in rows:
-            w.writerow(["" if r.get(c) is None else r[c] for c in COLUMNS])
+            w.writerow(["" if r.get(c) is None else r[c] for c in columns])
 
 
 def shares(rng, entry):
@@ -50,7 +62,8 @@ def shares(rng, entry):
     return tuple(round(x / sum(w), 4) for x in w)
 
 
-def make_run(directory, rng, entry, seed, num_av, config=None, with_test=True):
+def make_run(directory, rng, entry, seed, num_av, config=None, with_test=True,
+             columns=COLUMNS):
     os.makedirs(directory)
     agent = entry not in BASELINES
     train, test = [], []
@@ -72,10 +85,15 @@ def make_run(directory, rng, entry, seed, num_av, config=None, with_test=True):
             "own_ramp_exits": rng.randint(0, num_av), "wrong_exits": rng.randint(0, 5),
             "collisions": rng.randint(0, 3), "actions_left": s and s[0],
             "actions_straight": s and s[1], "actions_right": s and s[2],
-            "commands_blocked": 0 if entry in SUMO_STEERED else rng.randint(0, 60)})
-    write_csv(os.path.join(directory, "train.csv"), train)
+            "commands_blocked": 0 if entry in SUMO_STEERED else rng.randint(0, 60),
+            "emergency_brakes": rng.randint(0, 4),
+            "lane_changes_per_km": round(rng.uniform(0, 12), 4),
+            "mean_speed": round(rng.uniform(8, 20), 4)})
+    if columns is not COLUMNS:  # what the file does not hold, the test must not expect
+        test = [{k: v for k, v in r.items() if k in columns} for r in test]
+    write_csv(os.path.join(directory, "train.csv"), train, columns)
     if with_test:
-        write_csv(os.path.join(directory, "test.csv"), test)
+        write_csv(os.path.join(directory, "test.csv"), test, columns)
     algo = entry[: -len("_self_loops")] if entry.endswith("_self_loops") else entry
     cfg = {"algo": algo, "preset": "paper", "train_mode": "rl", "test_mode": "rl_safe",
            "reward_assignment": "team",
@@ -96,13 +114,63 @@ def make_sweep(sweep):
     for entry in ORDER:
         num_av = 10 if entry == "rule_reference" else 20  # meta.json's denominator is used
         data[entry] = {s: (make_run(os.path.join(sweep, entry, f"seed{s}"), rng, entry, s,
-                                    num_av, with_test=not (entry == "d3qn" and s == 4)), num_av)
+                                    num_av, with_test=not (entry == "d3qn" and s == 4),
+                                    columns=SHORT_COLUMNS if entry in SHORT else COLUMNS),
+                           num_av)
                        for s in SWEEP[entry]}
     # An incomplete run directory without train.csv is ignored; a directory that is no grid
     # entry is left out with a warning.
     os.makedirs(os.path.join(sweep, "dqn", "seed9"))
     make_run(os.path.join(sweep, "ppo", "seed1"), rng, "dqn", 1, 20)
     return data
+
+
+def merge_shares(rng, entry):
+    """The merge's five action shares of one episode; None where SUMO steers."""
+    if entry == "rule":
+        return None
+    if entry == "passive":
+        return (1.0, 0.0, 0.0, 0.0, 0.0)
+    w = [rng.randint(1, 50) for _ in range(5)]
+    return tuple(round(x / sum(w), 4) for x in w)
+
+
+def make_merge_run(directory, rng, entry, seed, config=None, with_test=True):
+    """A merge run as grl-train --scenario merge writes it: its columns, scenario_name, and
+    a meta.json without num_av. Returns (train rows, test rows)."""
+    os.makedirs(directory)
+    agent = entry not in BASELINES
+    train, test = [], []
+    for e in range(1, EPISODES + 1):
+        learning = agent and e > 2
+        train.append({"episode": e, "reward": round(rng.uniform(-80, 200), 3),
+                      "steps": rng.randint(60, 140),
+                      "loss": round(rng.uniform(0, 2), 4) if learning else None,
+                      "average_q": round(rng.uniform(0, 9), 4) if learning else None})
+    for e in range(1, TEST_EPISODES + 1):
+        s = merge_shares(rng, entry)
+        test.append({
+            "episode": e, "reward": round(rng.uniform(-50, 250), 3), "steps": rng.randint(60, 140),
+            "collisions": rng.randint(0, 2), "emergency_brakes": rng.randint(0, 5),
+            "lane_changes_per_km": round(rng.uniform(0, 9), 4),
+            "mean_speed": round(rng.uniform(10, 25), 4),
+            "merge_success": round(rng.uniform(0.3, 1.0), 4),
+            "ramp_delay_s": round(rng.uniform(0, 15), 4),
+            "throughput_vph": round(rng.uniform(900, 2400), 3),
+            **{f"actions_{a}": s and s[i] for i, a in enumerate(MERGE_ACTIONS)},
+            "commands_blocked": 0 if entry == "rule" else rng.randint(0, 30)})
+    write_csv(os.path.join(directory, "train.csv"), train, MERGE_COLUMNS)
+    if with_test:
+        write_csv(os.path.join(directory, "test.csv"), test, MERGE_COLUMNS)
+    cfg = {"scenario_name": "merge", "algo": entry, "preset": "paper", "train_mode": "rl",
+           "test_mode": "rl_safe", "reward_assignment": "team", "architecture": "reference",
+           "random_steps": RANDOM_STEPS, "seed": seed,
+           "scenario": {"density": "medium"}} | (config or {})
+    with open(os.path.join(directory, "config.json"), "w") as f:
+        json.dump(cfg, f)
+    with open(os.path.join(directory, "meta.json"), "w") as f:
+        json.dump({"scenario_name": "merge", "seed": seed}, f)
+    return train, test if with_test else []
 
 
 def run_report(script, *args):

@@ -9,7 +9,7 @@ The sweep is built as scripts/sweep --grid lays it out: SWEEP/gamma=G+scenario.h
 ratio of means to always_right; dqn's seed 3 without test.csv in one: n=2), and one run whose
 config.json contradicts its combination's gamma. Checked: every table cell against the
 numbers computed here (expected_numbers.py: per-seed averages by hand, the documented
-bootstrap), the column order, summary.json's numbers, the warning about the contradicting
+bootstrap; the ramp's tables of the field's measures too), the column order, summary.json's numbers, the warning about the contradicting
 run, and that an explicit --reference is refused (exit 2). Everything happens in a fresh
 directory under WORK_DIR (default TMPDIR), removed at the end.
 """
@@ -99,7 +99,10 @@ def check_grid_report(script, tmp):
                                ("relative to always_right", "versus", 1),
                                ("Own-ramp exit rate", "own_ramp_exit_rate", 1),
                                ("Wrong exits", "wrong_exits", 2),
-                               ("Collisions", "collisions", 2)):
+                               ("Collisions", "collisions", 2),
+                               ("Emergency brakes", "emergency_brakes", 2),
+                               ("Lane changes per AV-km", "lane_changes_per_km", 2),
+                               ("Mean speed", "mean_speed", 2)):
         rows = table_rows(md, title)
         assert rows.pop("Entry") == heads, (title, rows)
         assert set(rows) == {row_name(e) for e in ENTRIES}, (title, rows)

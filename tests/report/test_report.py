@@ -4,7 +4,8 @@
     test_report.py SCRIPTS/report [WORK_DIR]
 
 Every number of summary.json and of report.md's tables is compared with one computed without
-the script's code (expected_numbers.py). Also: the four PNGs, the preset/test_mode line, the
+the script's code (expected_numbers.py), the field's measures of the task-metrics table too
+("–" for rule_reference, whose runs' test.csv lacks those columns). Also: the four PNGs, the preset/test_mode line, the
 warning about a directory that is no grid entry, and the TorchGRL overlay from a given
 directory, from the repository's docs/reference by default, and none with `--reference none`.
 Everything happens in a fresh directory under WORK_DIR (default TMPDIR), removed at the end.
@@ -16,9 +17,9 @@ import os
 import re
 import statistics
 
-from expected_numbers import expected_stat, expected_summary, reference_numbers, same
+from expected_numbers import FIELD, expected_stat, expected_summary, reference_numbers, same
 from fresh_dir import run_checks
-from synthetic_sweep import B, LABELS, ORDER, PNGS, SEED, SWEEP, make_sweep, run_report
+from synthetic_sweep import B, LABELS, ORDER, PNGS, SEED, SHORT, SWEEP, make_sweep, run_report
 
 CELL = re.compile(r"^(-?\d+\.(\d+)) \[(-?\d+\.\d+), (-?\d+\.\d+)\]( \(n=(\d+)\))?$")
 
@@ -94,10 +95,15 @@ def check_markdown(md, entries, with_reference):
             f"ratio of means ({v['n']} vs {v['n_always_right']} seeds)"
         assert len(vs[name]) == 3 and vs[name][2] == how, (name, vs[name])
         check_cell(vs[name][1], v, 1, n, (name, "vs always_right"))
-        assert len(task[name]) == 4, (name, task[name])
+        assert len(task[name]) == 7, (name, task[name])
         check_cell(task[name][1], e["own_ramp_exit_rate"], 1, n, (name, "own-ramp"))
         check_cell(task[name][2], e["wrong_exits"], 2, n, (name, "wrong exits"))
         check_cell(task[name][3], e["collisions"], 2, n, (name, "collisions"))
+        for i, k in enumerate(FIELD):
+            if entry in SHORT:  # its runs' test.csv has no such column
+                assert e[k] is None and task[name][4 + i] == "–", (name, k, task[name])
+            else:
+                check_cell(task[name][4 + i], e[k], 2, n, (name, k))
         assert len(act[name]) == 6, (name, act[name])
         for i, a in enumerate(("left", "straight", "right")):
             check_cell(act[name][1 + i], e[f"share_{a}"], 1, n, (name, a))
@@ -108,6 +114,9 @@ def check_markdown(md, entries, with_reference):
             largest = largest[len(prefix):]
         check_cell(largest, e["largest_share"], 1, n, (name, "largest share"))
         check_cell(act[name][5], e["commands_blocked"], 1, n, (name, "commands blocked"))
+    assert table_rows(md, "Task metrics")["Entry"][1:] == [
+        "own-ramp exit rate (%)", "wrong exits", "collisions", "emergency brakes",
+        "lane changes per AV-km", "mean speed (m/s)"], table_rows(md, "Task metrics")["Entry"]
     # always_right against itself, and the rows the sweep was built for, spelled out.
     assert vs[row_name("always_right")][1] == "100.0 [100.0, 100.0]", vs
     assert act[row_name("rule")][1:5] == ["n/a"] * 4, act[row_name("rule")]
@@ -166,6 +175,7 @@ def check_main_sweep(script, tmp):
     assert summary["warnings"] == ["`ppo/` holds runs but is not a grid entry "
                                    "(scripts/grid.py); it is left out"], summary["warnings"]
     assert summary["test_reward_vs_always_right_unavailable"] is None
+    assert summary["scenarios"] == ["ramp"] and "by_scenario" not in summary, summary["scenarios"]
     assert summary["reference"]["dir"] == os.path.abspath(ref)
     same(summary["reference"]["entries"], ref_expected, "reference")
     with open(os.path.join(out, "report.md")) as f:
