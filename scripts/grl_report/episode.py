@@ -10,14 +10,56 @@ from .episode_input import ACTIONS, InputError, classify_lane, vehicle_class
 BIN_METRES = 25.0
 
 
-class Episode:
-    """One episode's FCD turned into highway positions, lane changes and ends of the vehicles."""
+class EpisodeClock:
+    """What every scenario's episode shares: its timesteps, their step, finding a vehicle's
+    sample at a time, and how far along the road the vehicles came. A subclass sets
+    self.vehicles: {id: track} with the track's "y" (positions), "samples" and "sample_times"."""
 
-    def __init__(self, name, vehicles, times, collisions=None):
+    def __init__(self, name, times, collisions):
         self.name = name
         self.times = times
         self.dt = statistics.median(b - a for a, b in zip(times, times[1:])) if len(times) > 1 else 1.0
         self.collisions_file = collisions is not None
+
+    def road_length(self):
+        """The furthest position seen on the road."""
+        return max((y for v in self.vehicles.values() for y in v["y"]), default=1.0)
+
+    def summary_head(self):
+        """The first keys of every scenario's --summary: the episode, its scenario and time."""
+        return {"episode": self.name, "scenario": self.scenario, "timesteps": len(self.times),
+                "time": [self.times[0], self.times[-1]] if self.times else None,
+                "lanes": self.num_lanes}
+
+    def track_point(self, vid, time):
+        """(position, lane) of `vid`'s track sample nearest `time`; (None, None) without one."""
+        v = self.vehicles.get(vid)
+        if not v or not v["t"]:
+            return None, None
+        i = min(range(len(v["t"])), key=lambda j: abs(v["t"][j] - time))
+        return v["y"][i], v["lanes"][i]
+
+    def sample_at(self, vid, time):
+        """The FCD sample (t, lane_id, pos, x, speed) of `vid` nearest `time`, None if there is
+        none within half a step."""
+        v = self.vehicles.get(vid)
+        if not v:
+            return None
+        ts = v["sample_times"]
+        i = bisect.bisect_left(ts, time)
+        best = min((j for j in (i - 1, i) if 0 <= j < len(ts)), key=lambda j: abs(ts[j] - time))
+        return v["samples"][best] if abs(ts[best] - time) <= 0.5 * self.dt + 1e-6 else None
+
+
+class Episode(EpisodeClock):
+    """One episode of the ramp scenario: its FCD turned into highway positions, lane changes
+    and ends of the vehicles."""
+
+    scenario = "ramp"
+    actions = ACTIONS
+
+    def __init__(self, name, vehicles, times, collisions=None):
+        super().__init__(name, times, collisions)
         self._lane_offsets(vehicles)
         self.vehicles = {vid: self._track(vid, v) for vid, v in vehicles.items()}
         self.num_lanes = 1 + max((lane for v in self.vehicles.values() for lane in v["lanes"] if lane is not None),
@@ -47,6 +89,16 @@ class Episode:
         if kind == "junction":
             return x - self.origin
         return None
+
+    def lane_index(self, lane_id):
+        """SUMO's index of a highway lane (actions.csv's lane_before), None elsewhere."""
+        kind, _, index = classify_lane(lane_id)
+        return index if kind == "highway" else None
+
+    def spans(self):
+        """[(name, start, end)] of the road's places the action plot shades: the ramps'
+        junctions."""
+        return [(f"off_ramp_{r}", a, b) for r, (a, b) in self.ramp_junctions().items()]
 
     def _track(self, vid, v):
         cls = vehicle_class(vid, v["type"])
@@ -98,11 +150,7 @@ class Episode:
         kind, _, index = classify_lane(lane_id)
         y = pos + self.offsets[lane_id] if lane_id in self.offsets else None
         if y is None or kind != "highway":  # locate it by the collider's track instead
-            v = self.vehicles.get(collider)
-            y, index = None, None
-            if v and v["t"]:
-                i = min(range(len(v["t"])), key=lambda j: abs(v["t"][j] - time))
-                y, index = v["y"][i], v["lanes"][i]
+            y, index = self.track_point(collider, time)
         return {"time": time, "collider": collider, "victim": victim, "lane": index, "position": y}
 
     def ramp_junctions(self):
@@ -119,21 +167,6 @@ class Episode:
                 out[r] = (min(starts), min(starts))
         return out
 
-    def road_length(self):
-        """The furthest position seen on the highway."""
-        return max((y for v in self.vehicles.values() for y in v["y"]), default=1.0)
-
-    def sample_at(self, vid, time):
-        """The FCD sample (t, lane_id, pos, x, speed) of `vid` nearest `time`, None if there is
-        none within half a step."""
-        v = self.vehicles.get(vid)
-        if not v:
-            return None
-        ts = v["sample_times"]
-        i = bisect.bisect_left(ts, time)
-        best = min((j for j in (i - 1, i) if 0 <= j < len(ts)), key=lambda j: abs(ts[j] - time))
-        return v["samples"][best] if abs(ts[best] - time) <= 0.5 * self.dt + 1e-6 else None
-
     def summary(self):
         classes = [v["class"] for v in self.vehicles.values()]
         avs = [c for c in classes if isinstance(c, tuple)]
@@ -143,10 +176,7 @@ class Episode:
         for v in self.vehicles.values():
             exits["av" if isinstance(v["class"], tuple) else "hv"][v["end"]] += 1
         return {
-            "episode": self.name,
-            "timesteps": len(self.times),
-            "time": [self.times[0], self.times[-1]] if self.times else None,
-            "lanes": self.num_lanes,
+            **self.summary_head(),
             "vehicles": {"total": len(classes), "hv": classes.count("hv"), "av": len(avs),
                          "av_ramp_0": avs.count(("av", 0)), "av_ramp_1": avs.count(("av", 1)),
                          "other": classes.count("other")},
@@ -165,15 +195,15 @@ class Episode:
 def time_shift(episode, actions):
     """How far actions.csv's clock is ahead of the FCD timestep that shows the state the action
     was chosen in, in steps of the FCD: of 0, -dt and +dt the shift under which lane_before
-    disagrees least often with the FCD's highway lane (as a share of the rows compared; ties:
-    the first)."""
+    disagrees least often with the FCD's lane (as a share of the rows compared; ties: the
+    first)."""
     best, best_rate = 0.0, math.inf
     for shift in (0.0, -episode.dt, episode.dt):
         compared = differ = 0
         for row in actions:
             sample = episode.sample_at(row["vehicle"], row["time"] + shift) if row["lane_before"] is not None else None
-            kind, _, lane = classify_lane(sample[1]) if sample else (None, None, None)
-            if kind == "highway":
+            lane = episode.lane_index(sample[1]) if sample else None
+            if lane is not None:
                 compared += 1
                 differ += lane != row["lane_before"]
         if compared and differ / compared < best_rate:
@@ -182,13 +212,14 @@ def time_shift(episode, actions):
 
 
 def action_bins(episode, actions):
-    """The requests placed in 25 m bins of the highway position: {"applied": {action: [n per bin]},
+    """The requests placed in 25 m bins of the road position (the episode's actions): {"applied": {action: [n per bin]},
     "dropped": {...}} and the counts of the summary (totals, per non-empty bin, unmatched, the
     time shift used)."""
+    names = episode.actions
     nbins = max(1, math.ceil(episode.road_length() / BIN_METRES))
-    bins = {"applied": {a: [0] * nbins for a in ACTIONS}, "dropped": {a: [0] * nbins for a in ACTIONS}}
-    counts = {a: 0 for a in ACTIONS}
-    dropped = {a: 0 for a in ACTIONS}
+    bins = {"applied": {a: [0] * nbins for a in names}, "dropped": {a: [0] * nbins for a in names}}
+    counts = {a: 0 for a in names}
+    dropped = {a: 0 for a in names}
     unmatched = 0
     shift = time_shift(episode, actions)
     for row in actions:
@@ -205,10 +236,10 @@ def action_bins(episode, actions):
         bins["applied" if row["applied"] else "dropped"][a][b] += 1
     by_bin = []
     for b in range(nbins):
-        n = {a: bins["applied"][a][b] + bins["dropped"][a][b] for a in ACTIONS}
+        n = {a: bins["applied"][a][b] + bins["dropped"][a][b] for a in names}
         if sum(n.values()):
             by_bin.append({"from": b * BIN_METRES, "to": (b + 1) * BIN_METRES, **n,
-                           "dropped": sum(bins["dropped"][a][b] for a in ACTIONS)})
+                           "dropped": sum(bins["dropped"][a][b] for a in names)})
     total = {"total": len(actions), **counts, "dropped": sum(dropped.values()),
              "dropped_by_action": dropped, "unmatched": unmatched, "time_shift": round(shift, 9), "by_bin": by_bin}
     return bins, total

@@ -1,5 +1,6 @@
 """plot-episode's input files, read strictly: SUMO's fcd.xml and collisions.xml and grl-train's
-actions.csv; a bad file is an InputError naming the file and line."""
+actions.csv; a bad file is an InputError naming the file and line. Also which scenario an
+fcd.xml is of, from its lane ids."""
 
 import csv
 import math
@@ -8,11 +9,14 @@ import re
 import xml.parsers.expat
 
 ACTIONS = ("left", "straight", "right")
+# The requested actions of actions.csv per scenario, by their number.
+SCENARIO_ACTIONS = {"ramp": ACTIONS, "merge": ("keep", "left", "right", "faster", "slower")}
 ACTION_COLUMNS = ("step", "time", "slot", "vehicle", "requested", "applied", "lane_before", "lane_after")
 HIGHWAY = re.compile(r"highway_(\d+)_(\d+)")
 JUNCTION = re.compile(r":highway_(\d+)_.+")
 RAMP = re.compile(r"off_ramp_(\d+)_(\d+)")
 AV_NAME = re.compile(r"av_(\d+)(?:\.|$)")
+MERGE_LANE = re.compile(r"(in|acc|out|ramp)_(\d+)")
 
 
 class InputError(Exception):
@@ -31,6 +35,27 @@ def classify_lane(lane_id):
     if m:
         return "ramp", int(m.group(1)), int(m.group(2))
     return "other", None, None
+
+
+def scenario_of(path, vehicles):
+    """'ramp' or 'merge', from the lane ids of the FCD: highway_<k>_<i> / off_ramp_<r>_<i>
+    are the ramp's roads, in_<i> / acc_<i> / out_<i> / ramp_0 the merge's."""
+    ramp = merge = None
+    for v in vehicles.values():
+        for _, lane_id, *_ in v["samples"]:
+            if ramp is None and classify_lane(lane_id)[0] in ("highway", "ramp"):
+                ramp = lane_id
+            if merge is None and MERGE_LANE.fullmatch(lane_id):
+                merge = lane_id
+    if ramp and merge:
+        raise InputError(f"{path}: lanes of both scenarios ({ramp}, {merge}); expected the "
+                         "ramp's (highway_<k>_<i>, off_ramp_<r>_<i>) or the merge's (in_<i>, "
+                         "acc_<i>, out_<i>, ramp_0)")
+    if not ramp and not merge:
+        raise InputError(f"{path}: no lane of either scenario; expected the ramp's "
+                         "(highway_<k>_<i>, off_ramp_<r>_<i>) or the merge's (in_<i>, acc_<i>, "
+                         "out_<i>, ramp_0)")
+    return "ramp" if ramp else "merge"
 
 
 def vehicle_class(vid, vtype):
@@ -120,8 +145,9 @@ def lane_index(value, where, what):
     raise InputError(f"{where}: {what}={value!r} is neither a lane index nor a lane id")
 
 
-def read_actions(path):
-    """The rows of actions.csv as dicts (time, vehicle, requested, applied, lane_before, lane_after)."""
+def read_actions(path, actions=ACTIONS):
+    """The rows of actions.csv as dicts (time, vehicle, requested, applied, lane_before,
+    lane_after); `actions`: the scenario's action names, requested is their number."""
     if os.path.getsize(path) == 0:
         raise InputError(f"{path} line 1: empty file, expected the header {','.join(ACTION_COLUMNS)}")
     rows = []
@@ -140,8 +166,9 @@ def read_actions(path):
             if len(row) != len(header):
                 raise InputError(f"{where}: {len(row)} fields, the header has {len(header)}")
             requested = row[col["requested"]].strip()
-            if requested not in ("0", "1", "2"):
-                raise InputError(f"{where}: requested={requested!r} is not 0 (left), 1 (straight) or 2 (right)")
+            if requested not in [str(i) for i in range(len(actions))]:
+                meanings = ", ".join(f"{i} ({a})" for i, a in enumerate(actions))
+                raise InputError(f"{where}: requested={requested!r} is not one of {meanings}")
             applied = row[col["applied"]].strip().lower()
             if applied not in ("0", "1", "true", "false"):
                 raise InputError(f"{where}: applied={applied!r} is not 0 or 1")
@@ -149,7 +176,7 @@ def read_actions(path):
             if not vehicle:
                 raise InputError(f"{where}: empty vehicle id")
             rows.append({"time": number(row[col["time"]], "time", where), "vehicle": vehicle,
-                         "requested": ACTIONS[int(requested)], "applied": applied in ("1", "true"),
+                         "requested": actions[int(requested)], "applied": applied in ("1", "true"),
                          "lane_before": lane_index(row[col["lane_before"]], where, "lane_before"),
                          "lane_after": lane_index(row[col["lane_after"]], where, "lane_after")})
     return rows

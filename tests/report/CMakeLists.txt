@@ -24,6 +24,11 @@ if(_grl_no_matplotlib EQUAL 0)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_episode.py
             ${PROJECT_SOURCE_DIR}/scripts/plot-episode)
   set_tests_properties(report:plot_episode PROPERTIES LABELS report)
+  # The real merge episode part runs SUMO's netconvert and sumo when they are on PATH.
+  add_test(NAME report:plot_merge_episode
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_merge_episode.py
+            ${PROJECT_SOURCE_DIR}/scripts/plot-episode)
+  set_tests_properties(report:plot_merge_episode PROPERTIES LABELS report)
 else()
-  grl_missing("report:synthetic_sweep, report:warnings, report:grid_sweep, report:merge_sweep and report:plot_episode are not registered: /usr/bin/python3 lacks matplotlib or numpy (Debian packages python3-matplotlib, python3-numpy)")
+  grl_missing("report:synthetic_sweep, report:warnings, report:grid_sweep, report:merge_sweep, report:plot_episode and report:plot_merge_episode are not registered: /usr/bin/python3 lacks matplotlib or numpy (Debian packages python3-matplotlib, python3-numpy)")
 endif()
