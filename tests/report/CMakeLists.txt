@@ -32,3 +32,10 @@ if(_grl_no_matplotlib EQUAL 0)
 else()
   grl_missing("report:synthetic_sweep, report:warnings, report:grid_sweep, report:merge_sweep, report:plot_episode and report:plot_merge_episode are not registered: /usr/bin/python3 lacks matplotlib or numpy (Debian packages python3-matplotlib, python3-numpy)")
 endif()
+
+# scripts/sweep --scenario, slurm-sweep.sh's SCENARIO= and grid.py --scenario with a stand-in
+# grl-train (no matplotlib needed).
+add_test(NAME report:sweep_scenario
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_scenario.py
+          ${PROJECT_SOURCE_DIR}/scripts/sweep)
+set_tests_properties(report:sweep_scenario PROPERTIES LABELS report)
