@@ -62,7 +62,9 @@ def print_config(cmd):
         r = subprocess.run(cmd + ["--print-config"], capture_output=True, text=True)
     except OSError as e:
         raise CannotCompare(f"cannot run {cmd[0]}: {e.strerror}") from None
-    lines = r.stderr.strip().splitlines()
+    # CLI11 ends a refusal with a hint line; the message is the line before it.
+    lines = [line for line in r.stderr.strip().splitlines()
+             if not line.startswith("Run with --help")]
     if r.returncode != 0:
         raise CannotCompare(f"{' '.join(cmd)} --print-config failed (exit {r.returncode}): "
                             f"{lines[-1] if lines else 'no message'}")
