@@ -466,6 +466,7 @@ struct Scenario {
   static constexpr int num_actions = slow_leader::num_actions;
   static constexpr std::array<std::string_view, num_features> feature_names{"speed", "x", "gap", "av"};
   static constexpr std::array<std::string_view, num_actions> action_names{"keep", "slower", "faster"};
+  static constexpr int no_op_action = 0;  // keep: the target speed stays
 
   static grl::sumo::ScenarioFiles prepare_files(const Config& config) {
     validate(config);

@@ -180,6 +180,14 @@ int main(int argc, char** argv) {
           file = read_config_file(run_config.string());
           if (file->is_object() && file->contains("scenario") && (*file)["scenario"].is_object())
             (*file)["scenario"].erase("work_dir");  // the evaluation simulates in its own --out
+          // --scenario naming another scenario than the run's: the run's scenario values
+          // describe another road, and the checkpoint's shape decides (exit 3 when it differs).
+          if (file->is_object() && flags.scenario) {
+            const auto run_scenario = file->find("scenario_name");
+            const bool named = run_scenario != file->end() && run_scenario->is_string();
+            if ((named ? run_scenario->get<std::string>() : std::string(scenario_names[0])) != *flags.scenario)
+              file->erase("scenario");
+          }
         } else if (config_file.empty()) {
           // The presets' defaults would evaluate another configuration than the one trained.
           throw ConfigError("eval", "--eval '" + eval_checkpoint + "': its run's configuration " +

@@ -77,6 +77,44 @@ std::vector<ProbeState<Obs>> probe_states(std::type_identity<grl::sumo::RampScen
   return out;
 }
 
+/// Merge: one AV on the acceleration lane at a grid of distances to its end, alone and with
+/// an HV beside it in the main road's right lane (joined by an edge: the AV's only way to know
+/// of it). X from the configured lengths (the built road is a few metres shorter).
+template <class Obs>
+std::vector<ProbeState<Obs>> probe_states(std::type_identity<grl::sumo::MergeScenarioConfig>, const TrainConfig& cfg) {
+  using S = typename entry_named<Scenarios, "merge">::scenario;
+  const auto& c = scenario_config<grl::sumo::MergeScenarioConfig>(cfg);
+  const double road = c.in_length + c.acc_length + c.out_length;
+  std::vector<ProbeState<Obs>> out;
+  for (const bool neighbour : {false, true})
+    for (const double to_end : {0.9, 0.6, 0.3, 0.1}) {
+      ProbeState<Obs> p{"", Obs{}, 0};
+      const double x = c.in_length + (1.0 - to_end) * c.acc_length;
+      char label[64];
+      std::snprintf(label, sizeof label, "ramp AV %3.0f m before the end, %s", to_end * c.acc_length,
+                    neighbour ? "HV beside" : "alone");
+      p.label = label;
+      auto& f = p.obs.features;
+      f(0, feature<S>("speed")) = 0.6f;
+      f(0, feature<S>("x")) = static_cast<float>(x / road);
+      f(0, feature<S>("lane_acc")) = 1.0f;
+      f(0, feature<S>("from_ramp")) = 1.0f;
+      f(0, feature<S>("to_merge_end")) = static_cast<float>(to_end);
+      f(0, feature<S>("is_av")) = 1.0f;
+      p.obs.adjacency(0, 0) = 1;
+      p.obs.mask(0) = 1;
+      if (neighbour) {
+        f(1, feature<S>("speed")) = 0.6f;
+        f(1, feature<S>("x")) = static_cast<float>(x / road);
+        f(1, feature<S>("lane_0")) = 1.0f;
+        p.obs.adjacency(1, 1) = 1;
+        p.obs.adjacency(0, 1) = p.obs.adjacency(1, 0) = 1;
+      }
+      out.push_back(std::move(p));
+    }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {

@@ -40,14 +40,11 @@ struct GuiRuns {
   static int eval(const TrainConfig& cfg, const RunOptions& opts, const std::filesystem::path& checkpoint);
 };
 
-/// The run's scenario: the list has one entry today; a configuration key will choose it.
-inline std::size_t scenario_index(const TrainConfig&) { return 0; }
-
 /// Calls `f(std::type_identity<Scenario>{}, std::type_identity<Network>{})` with the entries
 /// `cfg` chooses: its scenario, and its network (BaselineEntry for a baseline algo).
 template <class F>
 decltype(auto) with_entries(const TrainConfig& cfg, F&& f) {
-  return visit_entry<Scenarios>(scenario_index(cfg), [&]<class S>(std::type_identity<S> scenario) {
+  return visit_entry<Scenarios>(cfg.scenario, [&]<class S>(std::type_identity<S> scenario) {
     if (is_baseline(cfg.algo)) return f(scenario, std::type_identity<BaselineEntry>{});
     return visit_entry<Networks>(network_index(cfg), [&]<class N>(std::type_identity<N> network) {
       return f(scenario, network);

@@ -10,6 +10,9 @@
 #include "algos.hpp"
 #include "entry_list.hpp"
 
+#include <grl/sumo/merge/config.hpp>
+#include <grl/sumo/merge/environment.hpp>
+#include <grl/sumo/merge/sizes.hpp>
 #include <grl/sumo/ramp/config.hpp>
 #include <grl/sumo/ramp/environment.hpp>
 #include <grl/sumo/ramp/sizes.hpp>
@@ -44,9 +47,18 @@ struct ScenarioOptions<sumo::RampScenarioConfig> {
   }
 };
 
+template <>
+struct ScenarioOptions<sumo::MergeScenarioConfig> {
+  static constexpr std::array<std::string_view, 2> presets{"paper", "tuned"};
+  static constexpr std::array<Algo, 3> baselines{Algo::rule, Algo::passive, Algo::random};
+  static sumo::MergeScenarioConfig preset(std::string_view /*paper, tuned: the merge's defaults*/) { return {}; }
+};
+
 template <FixedString Name, class Scenario, template <class Sizes, class Backend> class Environment>
 struct ScenarioEntry {
   static constexpr std::string_view name = Name.view();
+  static_assert(name.find('_') == std::string_view::npos,
+                "a scenario's name has no '_': unit files are named <scenario>_<network>");
   using scenario = Scenario;
   using config_type = typename Scenario::config_type;
   using options = ScenarioOptions<config_type>;
@@ -56,7 +68,8 @@ struct ScenarioEntry {
 
 // clang-format off
 using Scenarios = EntryList<
-    ScenarioEntry<"ramp", sumo::RampScenario<sumo::PaperRampSizes>, sumo::RampEnvironment>>;  // the paper's highway
+    ScenarioEntry<"ramp", sumo::RampScenario<sumo::PaperRampSizes>, sumo::RampEnvironment>,      // the paper's highway
+    ScenarioEntry<"merge", sumo::MergeScenario<sumo::DefaultMergeSizes>, sumo::MergeEnvironment>>;  // an on-ramp merge
 // clang-format on
 
 /// The scenario names, in list order (the values of `scenario_name` / --scenario).

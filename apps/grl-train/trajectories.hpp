@@ -7,8 +7,9 @@
 //   step: agent step from 1; time: the fcd.xml timestep (s) of the state the action was
 //   chosen in; requested: the action's index (the ramp's 0 left, 1 straight, 2 right; the
 //   merge's 0 keep, 1 left, 2 right, 3 faster, 4 slower); applied: 0 when the safety filter
-//   (rl_safe) dropped the lane change, else 1; lanes: 0 = rightmost, lane_after -1 when the
-//   vehicle left the highway in that step; outcome: sent (the change went to SUMO), kept (no
+//   (rl_safe) dropped the lane change, else 1; lanes: the slot table's (ramp: 0 = rightmost;
+//   merge: 0 = the ramp or the acceleration lane, 1 + i = main lane i), lane_after -1 when the
+//   vehicle left the road in that step; outcome: sent (the change went to SUMO), kept (no
 //   change to make: straight, or no lane beyond the road's edge) or blocked (dropped).
 //
 // The rows are the requests test.csv counts (actions_*, commands_blocked): an AV inside a

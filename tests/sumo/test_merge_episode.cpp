@@ -124,12 +124,10 @@ TEST_CASE("merge episodes: rule, passive and random at each density end with con
       CHECK(m.merge_success() > 0.0);
       // The merged vehicles' time loss is each at most the episode's length.
       CHECK(m.ramp_delay_s() <= m.agent_time_s + 1.0);
-      if (d != MergeDensity::easy) {  // easy's ramp inserts its last vehicle after the horizon
-        CHECK(e.done);
-        CHECK(m.departed == MergeEnv::num_nodes);
-        CHECK(m.arrived == MergeEnv::num_nodes);
-        CHECK(m.merges == MergeEnv::num_ramp);
-      }
+      CHECK(e.done);
+      CHECK(m.departed == MergeEnv::num_nodes);
+      CHECK(m.arrived == MergeEnv::num_nodes);
+      CHECK(m.merges == MergeEnv::num_ramp);
     }
     {
       // All keep under RL: the ramp's AVs never change lane and stop at the acceleration lane's end.

@@ -277,7 +277,7 @@ TEST_CASE("merge density: names, inflows in force, a name outside the list refus
   CHECK(effective_ramp_inflow(c) == 500.0);
   c.density = MergeDensity::easy;
   CHECK(effective_main_inflow(c) == 800.0);
-  CHECK(effective_ramp_inflow(c) == 200.0);
+  CHECK(effective_ramp_inflow(c) == 300.0);
   c.density = MergeDensity::hard;
   CHECK(effective_main_inflow(c) == 2000.0);
   CHECK(effective_ramp_inflow(c) == 900.0);

@@ -1,11 +1,9 @@
 // No heap allocation per step in steady state, measured with a counting operator new around
 // each phase of env.step: our code (actions, state, tensors, reward) versus libsumo's step.
-#include "alloc_counter.hpp"
+#include "steady_state_allocations.hpp"
 #include "sumo_test_support.hpp"
 
 #include <doctest/doctest.h>
-
-#include <string>
 
 using grl_test::Env;
 
@@ -13,44 +11,10 @@ TEST_CASE("steady-state steps: our phases allocate nothing, libsumo's step is me
   Env env(grl_test::sumo_config("steady_state"));
   grl_test::RandomActions actions(6);
   env.reset(8);
-  long steady = 0, ours = 0, commanded_steps = 0, command_allocs = 0, sumo_allocs = 0, event_steps = 0,
-       event_allocs = 0, commands = 0;
-  bool prev_events = true;
-  for (;;) {
-    // Straight-only actions on even steps give steps without any lane-change command.
-    const auto& a = (env.simulation_step() % 2 == 0) ? Env::actions_type::Ones().eval() : actions.next();
-    const long a0 = grl_test::allocations();
-    env.apply_actions(a);
-    const long a1 = grl_test::allocations();
-    env.advance_simulation();
-    const long a2 = grl_test::allocations();
-    const grl::StepResult r = env.finish_step();
-    const long a3 = grl_test::allocations();
-    const bool events = env.last_events().any();
-    if (!events && !prev_events) {
-      ++steady;
-      sumo_allocs += a2 - a1;
-      if (env.commands_sent() == 0) {
-        ours += (a1 - a0) + (a3 - a2);
-      } else {
-        ++commanded_steps;
-        commands += env.commands_sent();
-        command_allocs += a1 - a0;
-        ours += a3 - a2;
-      }
-    } else {
-      ++event_steps;
-      event_allocs += (a1 - a0) + (a3 - a2);
-    }
-    prev_events = events;
-    if (r.done || r.truncated) break;
-  }
-  MESSAGE("steady steps " << steady << ": our phases " << ours << " allocations; libsumo step "
-          << static_cast<double>(sumo_allocs) / static_cast<double>(steady) << " per step; changeLane "
-          << static_cast<double>(command_allocs) / static_cast<double>(commands) << " per command ("
-          << commands << " commands in " << commanded_steps << " steps); event steps " << event_steps
-          << " with " << event_allocs << " allocations in our phases");
-  CHECK(steady > 300);
-  CHECK(commanded_steps > 50);
-  CHECK(ours == 0);
+  // Straight-only actions on even steps give steps without any lane-change command.
+  const grl_test::StepAllocations n = grl_test::count_step_allocations(env, Env::actions_type::Ones().eval(), actions);
+  MESSAGE(n.describe());
+  CHECK(n.steady > 300);
+  CHECK(n.commanded_steps > 50);
+  CHECK(n.ours == 0);
 }

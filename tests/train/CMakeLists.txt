@@ -48,7 +48,7 @@ endif()
 # The program itself (built only with SUMO, CLI11 and nlohmann-json; see apps/).
 if(TARGET grl-train)
   find_program(GRL_XVFB_RUN xvfb-run)
-  set(_grl_train_suites cli end_to_end eval graph_layer)
+  set(_grl_train_suites cli end_to_end eval graph_layer merge)
   if(GRL_XVFB_RUN)
     list(APPEND _grl_train_suites gui)
   else()

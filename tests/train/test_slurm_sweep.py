@@ -110,7 +110,7 @@ DEFAULT_GRID = ["dqn", "double_dqn", "dueling_dqn", "d3qn",
 
 SYSTEM_PATH = "/usr/bin:/bin"
 
-SETTINGS = ("ALGOS", "EXTRA", "GRID", "SWEEP", "GRL_TRAIN", "RERUN_STALE", "FAKE_MODE")
+SETTINGS = ("ALGOS", "EXTRA", "GRID", "SWEEP", "GRL_TRAIN", "RERUN_STALE", "SCENARIO", "FAKE_MODE")
 
 
 class Task:

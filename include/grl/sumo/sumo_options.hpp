@@ -6,7 +6,6 @@
 #include <grl/core/fields.hpp>
 
 #include <array>
-#include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -71,9 +70,14 @@ inline std::string_view refused_sumo_option(std::string_view option) {
   return {};
 }
 
-/// What every scenario's validate() checks of its sumo_options: throws grl::ParameterError
-/// through `check` at the first element that may not be given, naming it and why.
-inline void check_sumo_options(const fields::RangeCheck& check, const std::vector<std::string>& sumo_options) {
+/// What every scenario's validate() checks of the keys all scenarios have beyond their field
+/// table: a work_dir without ',' and no refused sumo_options. Throws through `check`.
+inline void validate_run_keys(const fields::RangeCheck& check, const std::string& work_dir,
+                              const std::vector<std::string>& sumo_options) {
+  if (work_dir.find(',') != std::string::npos) {
+    check.fail("work_dir", "\"" + work_dir + "\"",
+               "a directory path without ',' (SUMO and netconvert read their file options as comma-separated lists)");
+  }
   for (std::size_t i = 0; i < sumo_options.size(); ++i) {
     if (const auto why = refused_sumo_option(sumo_options[i]); !why.empty()) {
       check.fail("sumo_options[" + std::to_string(i) + "]", "\"" + sumo_options[i] + "\"",

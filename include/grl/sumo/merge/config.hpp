@@ -32,7 +32,7 @@ struct MergeInflows {
 /// (docs/semantics.md has the measured table).
 constexpr MergeInflows density_inflows(MergeDensity d) {
   switch (d) {
-    case MergeDensity::easy: return {800.0, 200.0};
+    case MergeDensity::easy: return {800.0, 300.0};
     case MergeDensity::medium: return {1500.0, 500.0};
     case MergeDensity::hard: return {2000.0, 900.0};
   }
@@ -79,7 +79,7 @@ struct MergeScenarioConfig {
 
   // Episode.
   int warmup_steps = 10;
-  int horizon = 2000;
+  int horizon = 2500;  ///< agent steps: easy's 16 ramp vehicles need ≈ 200 s to arrive and leave
   double step_length = 0.1;  ///< s
 
   /// More options for SUMO at every episode's load; those grl sets itself and those that

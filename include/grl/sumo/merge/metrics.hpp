@@ -29,15 +29,15 @@ struct MergeMetrics : TrafficMetrics {
 
   /// Ramp vehicles that reached the main road without stopping / ramp vehicles departed; 0
   /// before any departed.
-  double merge_success() const { return ramp_vehicles > 0 ? static_cast<double>(clean_merges) / ramp_vehicles : 0.0; }
+  constexpr double merge_success() const { return ramp_vehicles > 0 ? static_cast<double>(clean_merges) / ramp_vehicles : 0.0; }
   /// Mean time loss (s) of the ramp vehicles, at their merge or now for those not merged; 0
   /// before any departed.
-  double ramp_delay_s() const {
+  constexpr double ramp_delay_s() const {
     return ramp_vehicles > 0 ? (ramp_delay_merged_s + ramp_delay_pending_s) / ramp_vehicles : 0.0;
   }
   /// Arrivals per hour of simulated agent time; 0 before any agent step.
-  double throughput_vph() const { return agent_time_s > 0.0 ? arrived * 3600.0 / agent_time_s : 0.0; }
-  long actions_total() const {
+  constexpr double throughput_vph() const { return agent_time_s > 0.0 ? arrived * 3600.0 / agent_time_s : 0.0; }
+  constexpr long actions_total() const {
     return actions_requested[0] + actions_requested[1] + actions_requested[2] + actions_requested[3] +
            actions_requested[4];
   }
@@ -46,7 +46,7 @@ struct MergeMetrics : TrafficMetrics {
 /// The merge's metrics by name, in a log's column order; v(name, value) with an int or a
 /// double. Action shares are of actions_total(), NaN when no action was counted.
 template <class Visitor>
-void for_each_metric(const MergeMetrics& m, Visitor&& v) {
+constexpr void for_each_metric(const MergeMetrics& m, Visitor&& v) {
   v("collisions", m.collisions);
   v("emergency_brakes", m.emergency_brakes);
   v("lane_changes_per_km", m.lane_changes_per_km());

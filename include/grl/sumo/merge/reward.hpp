@@ -90,7 +90,7 @@ void compute_merge_agent_rewards(const MergeSlotTable<Sizes>& slots, const Merge
 
 /// The merge's reward terms by name, as the logs write them (reward = Σ weight × term).
 template <class Visitor>
-void for_each_term(const MergeRewardTerms& t, Visitor&& v) {
+constexpr void for_each_term(const MergeRewardTerms& t, Visitor&& v) {
   v("reward_speed", t.speed);
   v("reward_merge", t.merges);
   v("penalty_collision", t.collision);

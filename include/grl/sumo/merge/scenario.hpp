@@ -162,6 +162,7 @@ struct MergeScenario {
   static constexpr int num_actions = 5;
   static constexpr std::array<std::string_view, num_features> feature_names = detail::merge_feature_names<Sizes>();
   static constexpr std::array<std::string_view, num_actions> action_names{"keep", "left", "right", "faster", "slower"};
+  static constexpr int no_op_action = 0;  // keep: no lane change, the target speed stays
 
   static ScenarioFiles prepare_files(const MergeScenarioConfig& config) {
     return prepare_merge_files(config, Sizes::num_main, Sizes::num_ramp, Sizes::num_main_lanes);

@@ -5,6 +5,7 @@
 // template parameter, so the same code drives both.
 
 #include <grl/sumo/backend.hpp>
+#include <grl/sumo/collisions.hpp>
 #include <grl/sumo/lane_change.hpp>
 #include <grl/sumo/merge/config.hpp>
 #include <grl/sumo/merge/metrics.hpp>
@@ -72,10 +73,9 @@ class MergeTracker {
     have_speed_.fill(false);
     merged_.fill(false);
     stopped_.fill(false);
-    colliding_.fill(false);
+    collisions_.clear();
     time_loss_.fill(0.0);
     brakes_.clear();
-    any_colliding_ = false;
     departed_ = 0;
     events_ = StepEvents{};
     sim_step_ = 0;
@@ -289,25 +289,8 @@ class MergeTracker {
   }
 
   int update_collisions(MergeMetrics& metrics) {
-    const int n = Backend::Simulation::getCollidingVehiclesNumber();
-    events_.colliding = n;
-    if (n == 0) {
-      if (any_colliding_) colliding_.fill(false);
-      any_colliding_ = false;
-      return 0;
-    }
-    std::array<bool, num_nodes> now{};
-    for (const auto& id : Backend::Simulation::getCollidingVehiclesIDList()) {
-      const int s = find_slot(id);
-      if (s >= 0) now[static_cast<std::size_t>(s)] = true;
-    }
-    int fresh = 0;
-    for (std::size_t s = 0; s < now.size(); ++s) {
-      slots_.collided[s] = now[s] && !colliding_[s];
-      fresh += slots_.collided[s] ? 1 : 0;
-    }
-    colliding_ = now;
-    any_colliding_ = true;
+    const int fresh = collisions_.template update<Backend>([this](const std::string& id) { return find_slot(id); },
+                                                          slots_.collided, events_.colliding);
     metrics.collisions += fresh;
     return fresh;
   }
@@ -318,7 +301,6 @@ class MergeTracker {
   std::array<bool, num_nodes> have_speed_{};
   std::array<bool, num_nodes> merged_{};   ///< a ramp vehicle reached a main lane
   std::array<bool, num_nodes> stopped_{};  ///< a ramp vehicle stopped before merging
-  std::array<bool, num_nodes> colliding_{};
   std::array<double, num_nodes> time_loss_{};
   std::array<InternalLane, max_internal> internals_{};
   int internal_count_ = 0;
@@ -329,7 +311,7 @@ class MergeTracker {
   int departed_ = 0;
   int sim_step_ = 0;
   HardBrakeCounter<num_nodes> brakes_;
-  bool any_colliding_ = false;
+  CollisionCounter<num_nodes> collisions_;
   bool geometry_ready_ = false;
 };
 

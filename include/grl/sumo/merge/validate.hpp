@@ -19,16 +19,7 @@ inline void validate(const MergeScenarioConfig& c) {
                "rl, rl_safe or rule_based (rule_based_reference is the ramp's reference-code baseline; the merge "
                "has no reference code)");
   }
-  if (c.work_dir.find(',') != std::string::npos) {
-    check.fail("work_dir", "\"" + c.work_dir + "\"",
-               "a directory path without ',' (SUMO and netconvert read their file options as comma-separated lists)");
-  }
-  for (std::size_t i = 0; i < c.sumo_options.size(); ++i) {
-    if (const auto why = refused_sumo_option(c.sumo_options[i]); !why.empty()) {
-      check.fail("sumo_options[" + std::to_string(i) + "]", "\"" + c.sumo_options[i] + "\"",
-                 "another option (" + std::string(why) + ")");
-    }
-  }
+  validate_run_keys(check, c.work_dir, c.sumo_options);
 }
 
 }  // namespace grl::sumo

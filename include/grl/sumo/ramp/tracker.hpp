@@ -5,6 +5,7 @@
 // template parameter, so the same code drives both.
 
 #include <grl/sumo/backend.hpp>
+#include <grl/sumo/collisions.hpp>
 #include <grl/sumo/lane_change.hpp>
 #include <grl/sumo/metrics.hpp>
 #include <grl/sumo/ramp/config.hpp>
@@ -81,9 +82,8 @@ class VehicleTracker {
     have_lane_.fill(false);
     brakes_.clear();
     route_exit_.fill(false);
-    colliding_.fill(false);
+    collisions_.clear();
     last_change_.fill(INT_MIN / 2);
-    any_colliding_ = false;
     hv_count_ = av_count_ = 0;
     events_ = StepEvents{};
     sim_step_ = 0;
@@ -237,25 +237,8 @@ class VehicleTracker {
   }
 
   int update_collisions(EpisodeMetrics& metrics) {
-    const int n = Backend::Simulation::getCollidingVehiclesNumber();
-    events_.colliding = n;
-    if (n == 0) {
-      if (any_colliding_) colliding_.fill(false);
-      any_colliding_ = false;
-      return 0;
-    }
-    std::array<bool, num_nodes> now{};
-    for (const auto& id : Backend::Simulation::getCollidingVehiclesIDList()) {
-      const int s = find_slot(id);
-      if (s >= 0) now[static_cast<std::size_t>(s)] = true;
-    }
-    int fresh = 0;
-    for (std::size_t s = 0; s < now.size(); ++s) {
-      slots_.collided[s] = now[s] && !colliding_[s];
-      fresh += slots_.collided[s] ? 1 : 0;
-    }
-    colliding_ = now;
-    any_colliding_ = true;
+    const int fresh = collisions_.template update<Backend>([this](const std::string& id) { return find_slot(id); },
+                                                          slots_.collided, events_.colliding);
     metrics.collisions += fresh;
     return fresh;
   }
@@ -264,7 +247,6 @@ class VehicleTracker {
   slot_table_type slots_{};
   std::array<bool, num_nodes> have_lane_{};
   std::array<bool, num_nodes> route_exit_{};
-  std::array<bool, num_nodes> colliding_{};
   std::array<int, num_nodes> last_change_{};
   std::array<std::vector<std::string>, Sizes::num_ramps> exit_routes_{};
   std::array<std::vector<std::string>, num_highway_edges> through_routes_{};
@@ -276,7 +258,7 @@ class VehicleTracker {
   int av_count_ = 0;
   int sim_step_ = 0;
   HardBrakeCounter<num_nodes> brakes_;
-  bool any_colliding_ = false;
+  CollisionCounter<num_nodes> collisions_;
   bool geometry_ready_ = false;
 };
 

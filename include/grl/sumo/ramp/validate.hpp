@@ -3,7 +3,6 @@
 // field table's ranges, then what ties fields together.
 
 #include <grl/sumo/ramp/config.hpp>
-#include <grl/sumo/sumo_options.hpp>
 #include <grl/core/fields.hpp>
 
 #include <string>
@@ -26,11 +25,7 @@ inline void validate(const RampScenarioConfig& c) {
                "hv_inflow + 2 av_inflow (the two AV flows) <= " + fields::format_number(max_flow_inflow) +
                    " veh/s, the road's capacity (3 lanes x 1800 veh/h); here " + fields::format_number(total));
   }
-  if (c.work_dir.find(',') != std::string::npos) {
-    check.fail("work_dir", "\"" + c.work_dir + "\"",
-               "a directory path without ',' (SUMO and netconvert read their file options as comma-separated lists)");
-  }
-  check_sumo_options(check, c.sumo_options);
+  validate_run_keys(check, c.work_dir, c.sumo_options);
 }
 
 }  // namespace grl::sumo
