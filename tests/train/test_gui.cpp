@@ -1,6 +1,6 @@
 // grl-train --eval --gui: sumo-gui through TraCI under a virtual X server (xvfb-run) gives the
-// same test rows as the libsumo evaluation and takes the snapshot its settings file asks
-// for; without a display or without sumo-gui it exits 2 before writing anything.
+// same test rows as the libsumo evaluation (on the ramp and on the merge) and takes the
+// snapshot its settings file asks for; without a display or without sumo-gui it exits 2 before writing anything.
 
 #include "run_program.hpp"
 
@@ -53,6 +53,25 @@ TEST_CASE("--eval --gui in sumo-gui gives the libsumo evaluation's rows and the 
   const auto meta = nlohmann::json::parse(slurp(dir / "gui" / "meta.json"));
   CHECK(meta.at("simulator") == "sumo-gui");
   CHECK(meta.at("evaluates") == fs::absolute(ckpt).string());
+}
+
+TEST_CASE("--eval --gui of the merge's random baseline gives the libsumo evaluation's rows") {
+  const fs::path dir = fresh_dir("gui_merge");
+  const std::vector<std::string> args{"--scenario", "merge", "--algo", "random", "--eval", "--episodes", "1",
+                                      "--set", "scenario.horizon=300", "--quiet", "--out"};
+  std::vector<std::string> gui_args{"-a", "-s", "-screen 0 1024x400x24", GRL_TRAIN_EXE, "--gui"};
+  gui_args.insert(gui_args.end(), args.begin(), args.end());
+  gui_args.push_back((dir / "gui").string());
+  const Outcome gui = run_program(GRL_XVFB_RUN, gui_args);
+  REQUIRE_MESSAGE(gui.status == 0, gui.output);
+  std::vector<std::string> plain_args = args;
+  plain_args.push_back((dir / "plain").string());
+  const Outcome plain = run_grl_train(plain_args);
+  REQUIRE_MESSAGE(plain.status == 0, plain.output);
+  const auto rows = rows_without_wall(dir / "gui" / "test.csv");
+  REQUIRE(rows.size() == 2);  // header + 1 episode
+  CHECK(rows[0].find("merge_success") != std::string::npos);
+  CHECK(rows == rows_without_wall(dir / "plain" / "test.csv"));
 }
 
 TEST_CASE("--gui without a display, without sumo-gui or without --eval exits 2 and writes nothing") {
