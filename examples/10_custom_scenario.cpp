@@ -390,7 +390,7 @@ class Model {
     const std::string& id = ids_[s];
     slots_.x[s] = Backend::Vehicle::getLanePosition(id);  // one edge: the lane position is x
     slots_.speed[s] = Backend::Vehicle::getSpeed(id);
-    if (brakes_.record(slot, Backend::Vehicle::getAcceleration(id), config.emergency_brake_decel)) {
+    if (brakes_.record(slot, slots_.speed[s], config.step_length, config.emergency_brake_decel)) {
       ++metrics.emergency_brakes;
     }
   }

@@ -29,23 +29,36 @@ struct TrafficMetrics {
 };
 
 /// Counts hard-braking onsets per slot: a slot counts when its acceleration falls below
-/// −threshold and did not in the step before.
+/// −threshold and did not in the step before. The acceleration is the speed's change over the
+/// step, which is what SUMO's Vehicle::getAcceleration reports (0 in a vehicle's first step),
+/// so the count costs no getter beyond the speed every scenario reads anyway.
 template <int N>
 class HardBrakeCounter {
  public:
-  void clear() { braking_.fill(false); }
-  /// Records slot `slot`'s acceleration (m/s²) of this step; true at an onset.
-  bool record(int slot, double acceleration, double threshold) {
+  void clear() {
+    braking_.fill(false);
+    have_speed_.fill(false);
+  }
+  /// Records slot `slot`'s speed (m/s) after a step of `step_length` s; true at an onset.
+  bool record(int slot, double speed, double step_length, double threshold) {
     const auto s = static_cast<std::size_t>(slot);
+    const double acceleration = have_speed_[s] ? (speed - speed_[s]) / step_length : 0.0;
+    speed_[s] = speed;
+    have_speed_[s] = true;
     const bool now = acceleration < -threshold;
     const bool onset = now && !braking_[s];
     braking_[s] = now;
     return onset;
   }
   /// The slot left the road: its state starts afresh.
-  void forget(int slot) { braking_[static_cast<std::size_t>(slot)] = false; }
+  void forget(int slot) {
+    braking_[static_cast<std::size_t>(slot)] = false;
+    have_speed_[static_cast<std::size_t>(slot)] = false;
+  }
 
  private:
+  std::array<double, static_cast<std::size_t>(N)> speed_{};
+  std::array<bool, static_cast<std::size_t>(N)> have_speed_{};
   std::array<bool, static_cast<std::size_t>(N)> braking_{};
 };
 

@@ -70,7 +70,6 @@ class MergeTracker {
     slots_.clear();
     for (auto& id : ids_) id.clear();
     have_lane_.fill(false);
-    have_speed_.fill(false);
     merged_.fill(false);
     stopped_.fill(false);
     collisions_.clear();
@@ -246,13 +245,8 @@ class MergeTracker {
       slots_.lane[s] = static_cast<std::int8_t>(lane);
       have_lane_[s] = true;
     }
-    // SUMO's acceleration is the speed's change over the step: computed here from the speeds,
-    // one getter per vehicle less (0 in a vehicle's first step, as SUMO's at insertion).
-    const double speed = Backend::Vehicle::getSpeed(id);
-    const double acceleration = have_speed_[s] ? (speed - slots_.speed[s]) / config.step_length : 0.0;
-    slots_.speed[s] = speed;
-    have_speed_[s] = true;
-    if (brakes_.record(slot, acceleration, config.emergency_brake_decel)) {
+    slots_.speed[s] = Backend::Vehicle::getSpeed(id);
+    if (brakes_.record(slot, slots_.speed[s], config.step_length, config.emergency_brake_decel)) {
       slots_.hard_brake[s] = true;
       ++metrics.emergency_brakes;
     }
@@ -298,7 +292,6 @@ class MergeTracker {
   std::array<std::string, num_nodes> ids_{};
   slot_table_type slots_{};
   std::array<bool, num_nodes> have_lane_{};
-  std::array<bool, num_nodes> have_speed_{};
   std::array<bool, num_nodes> merged_{};   ///< a ramp vehicle reached a main lane
   std::array<bool, num_nodes> stopped_{};  ///< a ramp vehicle stopped before merging
   std::array<double, num_nodes> time_loss_{};

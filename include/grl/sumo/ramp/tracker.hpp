@@ -217,7 +217,7 @@ class VehicleTracker {
       slots_.segment[s] = -1;
     }
     slots_.speed[s] = Backend::Vehicle::getSpeed(id);
-    if (brakes_.record(slot, Backend::Vehicle::getAcceleration(id), config.emergency_brake_decel)) ++metrics.emergency_brakes;
+    if (brakes_.record(slot, slots_.speed[s], config.step_length, config.emergency_brake_decel)) ++metrics.emergency_brakes;
   }
 
   /// The reference's router: an AV in lane 0 of the edge before its ramp is sent to the ramp;
