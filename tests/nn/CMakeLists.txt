@@ -1,7 +1,7 @@
 grl_add_doctest(nn_kernels SOURCES test_kernels.cpp LABELS nn)
 grl_add_doctest(nn_layers SOURCES test_dense.cpp test_graph_conv.cpp LABELS nn)
 grl_add_doctest(nn_graph_layers SOURCES test_graph_attention.cpp test_graph_attention_gradients.cpp
-                test_graph_sage.cpp LABELS nn)
+                test_graph_sage.cpp test_nearest_concat.cpp LABELS nn)
 # PyTorch golden values (scripts/make_gnn_golden.py wrote the file; no Python at test time).
 grl_add_doctest(nn_gnn_golden SOURCES test_gnn_golden.cpp LABELS nn)
 target_compile_definitions(nn_gnn_golden PRIVATE

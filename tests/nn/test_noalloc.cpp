@@ -1,11 +1,12 @@
 // After construction, forward, backward, optimizer steps and batch filling allocate nothing
-// (GraphConv, GraphAttention and GraphSage networks): every operator new is counted and
+// (GraphConv, GraphAttention, GraphSage and NearestConcat networks): every operator new is counted and
 // Eigen's malloc guard (EIGEN_RUNTIME_NO_MALLOC) asserts.
 
 #include "alloc_counter.hpp"
 #include "graph_fixtures.hpp"
 
 #include <grl/graph/batch.hpp>
+#include <grl/nn/nearest_concat.hpp>
 #include <grl/nn/network.hpp>
 #include <grl/nn/optimizer.hpp>
 #include <grl/nn/parameters.hpp>
@@ -58,16 +59,19 @@ using Attention = Layers<Dense<32>, GraphAttention<32, 4, ReLU, Mean>,
                          GraphAttention<32, 4, ReLU, Concat, WithBias, SparseAggregation>,
                          GraphSage<32>, GraphSage<16, Sum, ReLU, NoBias, SparseAggregation, NoRootWeight, L2Normalize>,
                          Dense<3, Identity>>;
+// The k-nearest concatenation (the merge's no-graph baseline) in front of an MLP.
+using Nearest = Layers<NearestConcat<8, 4, 1>, Dense<32>, Dense<3, Identity>>;
 }  // namespace
 
-TEST_CASE("GraphAttention and GraphSage forward and backward allocate nothing after construction") {
+TEST_CASE_TEMPLATE("GraphAttention, GraphSage and NearestConcat forward and backward allocate nothing after construction",
+                   List, Attention, Nearest) {
   constexpr int N = 40, F = 8, B = 32;
   Rng rng(3);
   GraphBatch<N, F, float> batch(B, AdjacencyForms::both);
   std::vector<GraphObservation<N, F, float>> obs;
   for (int b = 0; b < B; ++b) obs.push_back(grl_test::random_observation<N, F, float>(rng, 0.3));
-  Network<F, Attention> net(B * N, 4);
-  InferenceNetwork<F, Attention> target(net);
+  Network<F, List> net(B * N, 4);
+  InferenceNetwork<F, List> target(net);
   std::vector<float> dy(static_cast<std::size_t>(B) * N * 3, 0.01f);
 
   grl_test::AllocationGuard guard;

@@ -10,6 +10,7 @@
 #include <grl/nn/graph_attention.hpp>
 #include <grl/nn/graph_conv.hpp>
 #include <grl/nn/graph_sage.hpp>
+#include <grl/nn/nearest_concat.hpp>
 #include <grl/nn/parameter_blocks.hpp>
 #include <grl/nn/parameter_store.hpp>
 #include <grl/core/rng.hpp>
@@ -62,6 +63,15 @@ struct GatArchitecture : ReferenceArchitecture {
 /// ReLU after.
 struct SageArchitecture : ReferenceArchitecture {
   using graph_conv = GraphSage<32>;
+};
+
+/// The no-graph baseline with neighbours in view: each node's F features and those of its K
+/// nearest neighbours (by distance on feature column Position, NearestConcat) go through the
+/// reference encoder, and the graph convolution is the self-loop ablation's, so nothing is
+/// aggregated or passed along edges: an MLP over a fixed, distance-ordered neighbour list.
+template <int F, int K, int Position>
+struct NearestMlpArchitecture : SelfLoopArchitecture {
+  using encoder = Layers<NearestConcat<F, K, Position>, Dense<32>, Dense<32>>;
 };
 
 template <class T>
