@@ -58,7 +58,13 @@ SUMO_STEERED = ("rule", "rule_reference")
 # of agent A under variant V is `A_V`.
 ABLATIONS = {
     "self_loops": ("architecture=self_loops",),
+    "gat": ("graph_layer=gat",),
+    "knn_mlp": ("graph_layer=knn_mlp",),
 }
+
+# Variants grl-train runs in some scenarios only (its network list's OnlyScenarios): the
+# k-nearest MLP reads the merge's position feature.
+VARIANT_SCENARIOS = {"knn_mlp": ("merge",)}
 
 # grl-train's presets (--preset) per scenario; scripts/sweep checks its --preset against
 # these so a typo fails before any run starts.
@@ -86,7 +92,7 @@ _AGENT_LABELS = {"dqn": "DQN", "double_dqn": "Double DQN", "dueling_dqn": "Dueli
 _BASELINE_LABELS = {"always_right": "Always right", "random": "Random",
                     "rule": "Rule-based", "rule_reference": "Rule-based (reference router)",
                     "passive": "Passive (no-op)"}
-_VARIANT_LABELS = {"self_loops": "self-loops only"}
+_VARIANT_LABELS = {"self_loops": "self-loops only", "gat": "graph attention", "knn_mlp": "k-nearest MLP"}
 
 # Agents keep matplotlib's tab10 hues of earlier reports; an ablation takes the light tab20
 # partner of its agent's hue, so "same agent, ablated" reads at a glance.
@@ -126,8 +132,11 @@ def is_sumo_steered(entry):
 
 def scenario_entries(scenario):
     """The entries grl-train runs in `scenario`: agents, their ablations, its baselines."""
+    def served(e):
+        variant = parse(e)[1]
+        return variant is None or scenario in VARIANT_SCENARIOS.get(variant, SCENARIOS)
     return tuple(e for e in ENTRIES
-                 if not is_baseline(e) or e in SCENARIO_BASELINES[scenario])
+                 if (not is_baseline(e) or e in SCENARIO_BASELINES[scenario]) and served(e))
 
 
 def check_scenario(scenario, entries=()):
@@ -201,17 +210,27 @@ def label(entry):
     return f"{base}, {_VARIANT_LABELS[variant]}" if variant else base
 
 
+# The network variants keep one hue whatever the agent (the merge study compares them on one
+# agent); the graph-blind ablation the light partner of its agent's.
+_VARIANT_COLOURS = {"gat": "tab:purple", "knn_mlp": "tab:olive"}
+_VARIANT_LINESTYLES = {"self_loops": "-.", "gat": ":", "knn_mlp": (0, (5, 1, 1, 1, 1, 1))}
+
+
 def colour(entry):
     a, variant = parse(entry)
+    if variant in _VARIANT_COLOURS:
+        return _VARIANT_COLOURS[variant]
     if a in _AGENT_COLOURS:
         return _AGENT_COLOURS[a][1 if variant else 0]
     return _BASELINE_COLOURS[a]
 
 
 def linestyle(entry):
-    """Ablations are dash-dotted so they stay apart from their agent even where colours blur
-    (the report draws the reference logs dashed)."""
-    return "-." if parse(entry)[1] else "-"
+    """Variants are dash-dotted (self-loops), dotted (attention) or dash-dot-dotted (k-nearest)
+    so they stay apart from their agent even where colours blur (the report draws the
+    reference logs dashed)."""
+    variant = parse(entry)[1]
+    return _VARIANT_LINESTYLES[variant] if variant else "-"
 
 
 USAGE = ("usage: grid.py [--scenario NAME] [--all | --args ENTRY | --command ENTRY SEED OUT"

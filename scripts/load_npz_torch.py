@@ -16,7 +16,12 @@ Needs Debian's python3-torch (1.13) and python3-numpy. As a module (sys.path hol
 
 The network, as grl computes it (include/grl/rl/q_network.hpp, docs/semantics.md):
 
-  e  = encoder(x)                           Linear + activation per layer, per node
+  e  = encoder(x)                           Linear + activation per layer, per node; a first
+                                            layer of kind nearest_concat (knn_mlp) puts each
+                                            node's k nearest neighbours (N(i) as below, by
+                                            |x_j[P] - x_i[P]|, ties by slot) beside it:
+                                            [x_i, (x_j - x_i, 1) ...], zeros where fewer
+                                            and on empty slots
   Â  = D^-1/2 A D^-1/2                      A the 0/1 adjacency with its self-loops (nothing
                                             is added), D its row sums; rows and columns of
                                             degree-0 nodes (empty slots) are 0, never NaN
@@ -157,6 +162,33 @@ class GraphSage(torch.nn.Module):
         return keep_present(self.act(z), adjacency)
 
 
+class NearestConcat(torch.nn.Module):
+    """grl's NearestConcat (nn/nearest_concat.hpp): no parameters."""
+
+    def __init__(self, layer):
+        super().__init__()
+        self.k, self.position = int(layer["neighbours"]), int(layer["position"])
+
+    def forward(self, x, adjacency):
+        b, n, f = x.shape
+        eye = torch.eye(n, dtype=torch.bool, device=x.device)
+        present = torch.diagonal(adjacency, dim1=-2, dim2=-1) != 0
+        neighbour = (adjacency != 0) & ~eye
+        p = x[..., self.position]
+        distance = (p.unsqueeze(-1) - p.unsqueeze(-2)).abs().masked_fill(~neighbour, float("inf"))
+        order = torch.sort(distance, dim=-1, stable=True).indices[..., : self.k]  # ties: lower slot
+        valid = torch.gather(distance, -1, order).isfinite() & present.unsqueeze(-1)
+        if order.shape[-1] < self.k:  # fewer slots than k
+            pad = self.k - order.shape[-1]
+            order = torch.cat([order, order.new_zeros(b, n, pad)], dim=-1)
+            valid = torch.cat([valid, valid.new_zeros(b, n, pad)], dim=-1)
+        neighbours = torch.gather(x.unsqueeze(1).expand(b, n, n, f), 2, order.unsqueeze(-1).expand(b, n, self.k, f))
+        slots = torch.cat([neighbours - x.unsqueeze(2), torch.ones_like(neighbours[..., :1])], dim=-1)
+        slots = slots * valid.unsqueeze(-1).to(x.dtype)
+        own = x * present.unsqueeze(-1).to(x.dtype)
+        return torch.cat([own, slots.reshape(b, n, self.k * (f + 1))], dim=-1)
+
+
 GRAPH_LAYERS = {"graph_conv": GraphConv, "graph_attention": GraphAttention, "graph_sage": GraphSage}
 
 
@@ -185,7 +217,10 @@ class GrlQNetwork(torch.nn.Module):
         def linears(block):
             return torch.nn.ModuleList(torch.nn.Linear(l["in"], l["out"], bias=l["bias"]) for l in block)
 
-        self.encoder = linears(blocks["encoder"])
+        # A nearest_concat layer (knn_mlp) opens the encoder; the rest are Linear layers.
+        self.encoder = torch.nn.ModuleList(
+            NearestConcat(l) if l["kind"] == "nearest_concat" else torch.nn.Linear(l["in"], l["out"], bias=l["bias"])
+            for l in blocks["encoder"])
         try:
             self.graph_conv = GRAPH_LAYERS[conv["kind"]](conv)
         except KeyError as e:
@@ -200,14 +235,14 @@ class GrlQNetwork(torch.nn.Module):
             raise BadFile(f"meta.json: head kind {head['kind']!r}, expected dense or dueling_head")
         self.activations = {l["name"]: ACTIVATIONS[l["activation"]] for l in layers}
 
-    def _chain(self, name, modules, x):
+    def _chain(self, name, modules, x, adjacency=None):
         for i, m in enumerate(modules):
-            x = self.activations[f"{name}.{i}"](m(x))
+            x = self.activations[f"{name}.{i}"](m(x, adjacency) if isinstance(m, NearestConcat) else m(x))
         return x
 
     def forward(self, features, adjacency, mask):
         """Q [B, N, A] of a batch: features [B, N, F], adjacency [B, N, N] (0/1), mask [B, N]."""
-        e = self._chain("encoder", self.encoder, features)
+        e = self._chain("encoder", self.encoder, features, adjacency)
         g = self.graph_conv(e, adjacency)
         g = self._chain("graph_fc", self.graph_fc, g)
         h = self._chain("policy", self.policy, torch.cat([g, e], dim=-1))

@@ -21,7 +21,8 @@
 namespace grl::train {
 
 /// meta.json's description of a layer of the walk: its name, kind, widths, bias, activation
-/// and, for a graph layer, its aggregation and options (PyTorch's side rebuilds it from these).
+/// and, for a graph layer, its aggregation and options (PyTorch's side rebuilds it from these);
+/// NearestConcat (no parameters) its neighbours k and position column.
 template <class Layer>
 nlohmann::ordered_json layer_meta(const LayerSite& site) {
   nlohmann::ordered_json j;
@@ -29,8 +30,15 @@ nlohmann::ordered_json layer_meta(const LayerSite& site) {
   j["kind"] = Layer::kind;
   j["in"] = Layer::input_width;
   j["out"] = Layer::output_width;
-  j["bias"] = Layer::has_bias;
-  j["activation"] = Layer::activation::name;
+  if constexpr (requires { Layer::neighbours; }) {  // NearestConcat: no parameters, no activation
+    j["bias"] = false;
+    j["activation"] = "identity";
+    j["neighbours"] = Layer::neighbours;
+    j["position"] = Layer::position_column;
+  } else {
+    j["bias"] = Layer::has_bias;
+    j["activation"] = Layer::activation::name;
+  }
   if constexpr (requires { typename Layer::aggregation; }) j["aggregation"] = Layer::aggregation::name;
   if constexpr (requires { typename Layer::combine; }) {
     j["heads"] = Layer::heads;

@@ -19,12 +19,37 @@
 
 namespace grl::train {
 
-template <FixedString Name, QNetworkArchitecture Arch, FixedString GraphLayer, FixedString Architecture = "reference">
+/// The scenarios a network entry serves: all of them (the default).
+struct AllScenarios {
+  static constexpr std::string_view names = "";
+  static constexpr bool serves(std::string_view) { return true; }
+};
+/// Only the scenarios named, comma-separated ("merge"): an entry whose architecture fits one
+/// scenario's features (NearestMlpArchitecture reads a position column). No other pair is
+/// compiled, and a configuration asking for one is refused.
+template <FixedString Names>
+struct OnlyScenarios {
+  static constexpr std::string_view names = Names.view();
+  static constexpr bool serves(std::string_view scenario) {
+    std::string_view rest = names;
+    while (!rest.empty()) {
+      const std::size_t comma = rest.find(',');
+      if (rest.substr(0, comma) == scenario) return true;
+      rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+    }
+    return false;
+  }
+};
+
+template <FixedString Name, QNetworkArchitecture Arch, FixedString GraphLayer, FixedString Architecture = "reference",
+          class ScenarioSet = AllScenarios>
 struct NetworkEntry {
   static constexpr std::string_view name = Name.view();
   using architecture = Arch;
   static constexpr std::string_view graph_layer = GraphLayer.view();
   static constexpr std::string_view architecture_name = Architecture.view();
+  using scenarios = ScenarioSet;
+  static constexpr bool serves(std::string_view scenario) { return ScenarioSet::serves(scenario); }
 };
 
 // clang-format off
@@ -32,13 +57,16 @@ using Networks = EntryList<
     NetworkEntry<"gcn", ReferenceArchitecture, "gcn">,
     NetworkEntry<"gcn_self_loops", SelfLoopArchitecture, "gcn", "self_loops">,
     NetworkEntry<"gat", GatArchitecture, "gat">,
-    NetworkEntry<"sage", SageArchitecture, "sage">>;
+    NetworkEntry<"sage", SageArchitecture, "sage">,
+    // The merge's 8 features, its 4 nearest neighbours by column 1 (x, the position).
+    NetworkEntry<"knn_mlp", NearestMlpArchitecture<8, 4, 1>, "knn_mlp", "reference", OnlyScenarios<"merge">>>;
 // clang-format on
 
 /// The baselines' place in the dispatch: they have no network, and their code is compiled
 /// once per scenario in a unit of its own, like a network's.
 struct BaselineEntry {
   static constexpr std::string_view name = "baselines";
+  static constexpr bool serves(std::string_view) { return true; }
 };
 
 namespace detail {
@@ -94,6 +122,22 @@ constexpr std::size_t network_index(std::string_view graph_layer, std::string_vi
      ...);
   }(Networks{});
   return found;
+}
+
+/// Whether the entry at `index` of the network list serves the scenario `scenario`.
+constexpr bool network_serves(std::size_t index, std::string_view scenario) {
+  bool serves = false;
+  std::size_t i = 0;
+  [&]<class... E>(EntryList<E...>) { ((serves = serves || (i == index && E::serves(scenario)), ++i), ...); }(Networks{});
+  return serves;
+}
+
+/// The scenarios the entry at `index` serves, for messages ("" when all).
+inline std::string network_scenarios(std::size_t index) {
+  std::string out;
+  std::size_t i = 0;
+  [&]<class... E>(EntryList<E...>) { ((out = i == index ? std::string(E::scenarios::names) : out, ++i), ...); }(Networks{});
+  return out;
 }
 
 /// "gcn (reference, self_loops), gat (reference), ...": the pairs the list holds, for messages.

@@ -172,8 +172,12 @@ int main(int argc, char** argv) {
           return 2;
         }
       };
-      return visit_entry<Networks>(network_index(cfg), [&]<class Network>(std::type_identity<Network>) {
-        return with_policy<Env, Network>(cfg.algo, cfg.replay, probe);
+      return visit_entry<Networks>(network_index(cfg), [&]<class Network>(std::type_identity<Network>) -> int {
+        if constexpr (Network::serves(Entry::name))
+          return with_policy<Env, Network>(cfg.algo, cfg.replay, probe);
+        else  // the configuration's validation refuses the pair first
+          throw std::logic_error("grl-probe: network '" + std::string(Network::name) + "' does not serve scenario '" +
+                                 std::string(Entry::name) + "'");
       });
     });
   } catch (const grl::io::CheckpointError& e) {

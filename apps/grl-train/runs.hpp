@@ -15,6 +15,7 @@
 #include <grl/io/checkpoint.hpp>
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <type_traits>
@@ -47,7 +48,13 @@ decltype(auto) with_entries(const TrainConfig& cfg, F&& f) {
   return visit_entry<Scenarios>(cfg.scenario, [&]<class S>(std::type_identity<S> scenario) {
     if (is_baseline(cfg.algo)) return f(scenario, std::type_identity<BaselineEntry>{});
     return visit_entry<Networks>(network_index(cfg), [&]<class N>(std::type_identity<N> network) {
-      return f(scenario, network);
+      if constexpr (N::serves(S::name)) {
+        return f(scenario, network);
+      } else {  // validate() refuses the pair first; no unit compiles it
+        throw std::logic_error("grl-train: network '" + std::string(N::name) + "' does not serve scenario '" +
+                               std::string(S::name) + "'");
+        return decltype(f(scenario, network))();
+      }
     });
   });
 }

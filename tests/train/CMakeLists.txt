@@ -79,7 +79,7 @@ if(TARGET grl-train)
   # grl-train --export's .npz read back with NumPy and rebuilt in PyTorch by
   # scripts/load_npz_torch.py (/usr/bin/python3 with Debian's python3-numpy and python3-torch).
   if(_grl_no_torch EQUAL 0)  # probed above
-    foreach(_case round_trip bad_input)
+    foreach(_case round_trip knn_round_trip bad_input)
       add_test(NAME train:npz_export_${_case}
         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_npz_export.py
                 $<TARGET_FILE:grl-train> ${PROJECT_SOURCE_DIR}/scripts/load_npz_torch.py ${_case})

@@ -275,6 +275,42 @@ def round_trip(tmp):
     check_export(sage, "dqn", "reference", "plain", tmp, "sage")
 
 
+def knn_round_trip(tmp):
+    """The merge's knn_mlp: its NearestConcat layer described in meta.json (k, position), no
+    arrays of its own, and load_npz_torch.py's rebuild gives grl's Q (and not with a weight
+    changed)."""
+    config = os.path.join(tmp, "merge.json")
+    small = small_config(tmp)
+    small["scenario"] = {"horizon": 300, "work_dir": os.path.join(tmp, "sumo")}
+    with open(config, "w") as f:
+        json.dump(small, f)
+    out = os.path.join(tmp, "merge_knn")
+    r = run([GRL_TRAIN, "--scenario", "merge", "--config", config, "--set", "graph_layer=knn_mlp", "--algo", "d3qn",
+             "--out", out, "--quiet"])
+    assert r.returncode == 0, r
+    npz = os.path.join(tmp, "merge_knn.npz")
+    r = export(os.path.join(out, "checkpoint.grl"), npz)
+    assert r.returncode == 0, r
+    with np.load(npz, allow_pickle=False) as z:
+        arrays = {k: z[k] for k in z.files}
+    meta = json.loads(arrays["meta.json"].tobytes().decode())
+    assert meta["graph_layer"] == "knn_mlp" and meta["scenario"] == "merge", meta
+    first = meta["layers"][0]
+    assert (first["name"], first["kind"], first["neighbours"], first["position"]) == \
+        ("encoder.0", "nearest_concat", 4, 1), first
+    assert (first["in"], first["out"]) == (8, 8 + 4 * 9), first
+    assert not any(k.startswith("encoder.0.") for k in arrays), sorted(arrays)
+    assert arrays["encoder.1.weight"].shape == (32, 44), arrays["encoder.1.weight"].shape
+    r = run([sys.executable, SCRIPT, npz])
+    assert r.returncode == 0 and "ok" in r.stdout, r
+    print(r.stdout.strip())
+    arrays["encoder.1.weight"] = arrays["encoder.1.weight"] + np.float32(0.5)
+    changed = os.path.join(tmp, "merge_knn-changed.npz")
+    np.savez(changed, **arrays)
+    r = run([sys.executable, SCRIPT, changed])
+    assert r.returncode == 1 and "MISMATCH" in r.stdout, r
+
+
 def refused(r, status, *words):
     assert r.returncode == status, (status, r)
     for w in words:
@@ -354,7 +390,7 @@ def main():
     os.makedirs(WORK, exist_ok=True)
     tmp = tempfile.mkdtemp(prefix="grl-npz-export-", dir=WORK)
     try:
-        {"round_trip": round_trip, "bad_input": bad_input}[CASE](tmp)
+        {"round_trip": round_trip, "knn_round_trip": knn_round_trip, "bad_input": bad_input}[CASE](tmp)
     finally:
         shutil.rmtree(tmp)
     print(CASE, "passed")
