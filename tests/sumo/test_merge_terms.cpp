@@ -131,9 +131,10 @@ TEST_CASE("merge observation: ego-only features, edges and mask from a slot tabl
   CHECK(o.adjacency.sum() == 5 + 2 * 3);
 }
 
-TEST_CASE("merge reward: five terms weighted, the zone's speed, and the per-AV split sums to the total") {
+TEST_CASE("merge reward: five terms weighted, the zone's speed level, and the per-AV split sums to the total") {
   MergeScenarioConfig c;  // zone [100, 400]
   c.weights = MergeRewardWeights{2.0, 3.0, 5.0, 7.0, 0.5};
+  c.speed_term = MergeSpeedTerm::level;
   Table t;
   put(t, 0, {true, true, 290.0, 1, 12.0});    // AV that merged and changed lane
   put(t, 1, {true, false, 120.0, 1, 24.0});   // AV, hard brake
@@ -175,6 +176,27 @@ TEST_CASE("merge reward: five terms weighted, the zone's speed, and the per-AV s
   CHECK(compute_merge_reward(none, geometry(), c, 0).speed == 0.0);
   compute_merge_agent_rewards(none, geometry(), c, a);
   CHECK(a.abs().sum() == 0.0);
+}
+
+TEST_CASE("merge reward: the default speed term is the zone's time loss, in vehicle-seconds") {
+  MergeScenarioConfig c;  // zone [100, 400], main limit 30 m/s, step 0.1 s
+  CHECK(c.speed_term == MergeSpeedTerm::loss);
+  Table t;
+  put(t, 0, {true, false, 290.0, 1, 12.0});   // 0.4 of the limit: loses 0.6 of a step
+  put(t, 1, {false, false, 120.0, 1, 30.0});  // free flow: loses nothing
+  put(t, 2, {false, false, 150.0, 1, 0.0});   // stopped: loses the whole step
+  put(t, 3, {true, false, 450.0, 2, 3.0});    // out of the zone: not counted
+  const MergeRewardTerms r = compute_merge_reward(t, geometry(), c, 0);
+  CHECK(r.speed == doctest::Approx(-(0.6 + 0.0 + 1.0) * 0.1));
+  CHECK(r.total == doctest::Approx(r.speed));
+  // Twice the vehicles at the same speeds lose twice the time (the level would not move).
+  put(t, 4, {false, false, 291.0, 1, 12.0});
+  put(t, 5, {false, false, 121.0, 1, 30.0});
+  put(t, 6, {false, false, 151.0, 1, 0.0});
+  CHECK(compute_merge_reward(t, geometry(), c, 0).speed == doctest::Approx(2 * r.speed));
+  Table none;
+  put(none, 0, {false, false, 1000.0, 1, 10.0});  // nobody in the zone loses nothing
+  CHECK(compute_merge_reward(none, geometry(), c, 0).speed == 0.0);
 }
 
 TEST_CASE("merge reward terms and metrics by name, in the logs' order") {

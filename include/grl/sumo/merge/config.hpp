@@ -42,8 +42,16 @@ constexpr MergeInflows density_inflows(MergeDensity d) {
 /// A lane's capacity (veh/h): no inflow key may exceed it.
 inline constexpr double merge_lane_capacity = 2200.0;
 
+/// What the reward's speed term measures in the merge zone each step. `loss`: the time its
+/// vehicles lose, Σ (v_i / main limit − 1) × step_length (vehicle-seconds, ≤ 0), so a policy
+/// gains by draining the zone faster. `level`: its mean v / main limit (≥ 0), which pays for
+/// every step a vehicle stays in the zone, so a slower drain that makes the episode last
+/// longer earns more (docs/experiments.md, §10).
+enum class MergeSpeedTerm : std::uint8_t { loss, level };
+inline constexpr std::array<std::string_view, 2> merge_speed_term_names{"loss", "level"};
+
 struct MergeRewardWeights {
-  double speed = 1.0;            ///< the merge zone's mean speed / main limit: at most 1 a step
+  double speed = 1.0;            ///< the speed term (speed_term): per vehicle-second lost, or per step of free flow
   double merge = 1.0;            ///< per ramp vehicle reaching a main lane
   double collision = 10.0;       ///< per vehicle entering a collision
   double emergency_brake = 1.0;  ///< per hard-braking onset (any vehicle)
@@ -71,6 +79,7 @@ struct MergeScenarioConfig {
 
   // Reward.
   MergeRewardWeights weights{};
+  MergeSpeedTerm speed_term = MergeSpeedTerm::loss;
   double zone_before = 100.0;  ///< the merge zone starts this far before the acceleration lane (m)
   double zone_after = 100.0;   ///< and ends this far after its end (m)
   /// m/s²: a vehicle braking harder than this counts as an emergency brake (a passenger car's
@@ -156,6 +165,7 @@ void for_each_field(C& c, Visitor&& v) {
   v.real("speed_step", c.speed_step, Range{0.0, 70.0, true, false});  // m/s
   v.real("sensing_range", c.sensing_range, Range{0.0, 1'000.0});      // m
   v.nested("weights", c.weights);
+  v.choice("speed_term", c.speed_term, merge_speed_term_names);
   v.real("zone_before", c.zone_before, Range{0.0, 10'000.0});  // m
   v.real("zone_after", c.zone_after, Range{0.0, 10'000.0});
   v.real("emergency_brake_decel", c.emergency_brake_decel, Range{0.1, 100.0});  // m/s²

@@ -1,5 +1,6 @@
 #pragma once
-// The merge's reward, R = w_s speed + w_m merges − w_c collisions − w_b brakes − w_lc changes,
+// The merge's reward, R = w_s speed + w_m merges − w_c collisions − w_b brakes − w_lc changes
+// (speed: the zone's time loss or its speed level, MergeSpeedTerm),
 // each term kept (docs/semantics.md, "The merge scenario"), and its split over the AVs.
 
 #include <grl/sumo/merge/config.hpp>
@@ -13,7 +14,7 @@ namespace grl::sumo {
 
 /// One step's reward terms (unweighted) and their weighted sum.
 struct MergeRewardTerms {
-  double speed = 0.0;            ///< mean v / main limit of every vehicle in the merge zone (0 when none)
+  double speed = 0.0;            ///< the speed term of the merge zone (MergeSpeedTerm; 0 when it is empty)
   double merges = 0.0;           ///< ramp vehicles that reached a main lane this step
   double collision = 0.0;        ///< vehicles that entered a collision this step
   double emergency_brake = 0.0;  ///< hard-braking onsets this step (every vehicle)
@@ -33,18 +34,22 @@ MergeRewardTerms compute_merge_reward(const MergeSlotTable<Sizes>& slots, const 
                                       const MergeScenarioConfig& config, int new_collisions) {
   MergeRewardTerms t;
   int in_zone = 0;
+  double speed_sum = 0.0;
   for (int i = 0; i < Sizes::num_nodes; ++i) {
     const auto si = static_cast<std::size_t>(i);
     t.emergency_brake += slots.hard_brake[si] ? 1.0 : 0.0;
     if (!slots.present(i)) continue;
     if (in_merge_zone(slots.x[si], geometry, config)) {
-      t.speed += slots.speed[si];
+      speed_sum += slots.speed[si];
       ++in_zone;
     }
     t.merges += slots.merged[si] ? 1.0 : 0.0;
     t.lane_change += (slots.av[si] && slots.lane_changed[si]) ? 1.0 : 0.0;
   }
-  if (in_zone > 0) t.speed /= in_zone * config.main_speed_limit;
+  if (in_zone > 0)
+    t.speed = config.speed_term == MergeSpeedTerm::level
+                  ? speed_sum / (in_zone * config.main_speed_limit)
+                  : (speed_sum / config.main_speed_limit - in_zone) * config.step_length;
   t.collision = new_collisions;
   const MergeRewardWeights& w = config.weights;
   t.total = w.speed * t.speed + w.merge * t.merges - w.collision * t.collision -
