@@ -5,6 +5,7 @@
 
 #include "algos.hpp"
 #include "config_reader.hpp"
+#include "episode_seeds.hpp"
 #include "networks.hpp"
 #include "scenarios.hpp"
 
@@ -13,6 +14,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <concepts>
 #include <cstdint>
@@ -21,6 +23,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
 namespace grl::train {
 
@@ -39,6 +42,9 @@ inline constexpr std::array<std::string_view, 2> reward_assignment_names{"team",
 enum class ReplayKind : std::uint8_t { uniform, prioritized };
 inline constexpr std::array<std::string_view, 2> replay_names{"uniform", "prioritized"};
 
+/// The largest test seed: SUMO's --seed is an int, and a test seed is given to it as it is.
+inline constexpr std::int64_t max_test_seed = 2147483646;
+
 /// Everything a run depends on. `config.json` in the output directory is this struct.
 struct TrainConfig {
   Algo algo = Algo::d3qn;
@@ -50,6 +56,11 @@ struct TrainConfig {
   ScenarioConfigs scenarios{};
   std::int64_t episodes = 150;
   std::int64_t test_episodes = 10;
+  /// SUMO's seeds of the test episodes, one per episode in order (at least test_episodes of
+  /// them). Empty: each test episode's seed derives from the run's seed (episode_seed), so
+  /// every training seed is tested on its own traffic (the paper presets). A fixed list tests
+  /// every run on the same traffic, none of it seen in training.
+  std::vector<std::uint64_t> test_seeds;
   /// Control of the AVs while training and testing (ignored by rule / rule_reference, whose
   /// AVs SUMO steers): the paper trains without and tests with the safety filter.
   sumo::ControlMode train_mode = sumo::ControlMode::rl;
@@ -74,6 +85,7 @@ void for_each_field(C& c, Visitor&& v) {
   for_each_field(c.agent, v);
   v.integer("episodes", c.episodes, IntRange{1, 100'000'000});
   v.integer("test_episodes", c.test_episodes, IntRange{0, 100'000'000});
+  v.integers("test_seeds", c.test_seeds, IntRange{0, max_test_seed});
   v.choice("train_mode", c.train_mode, control_mode_names);
   v.choice("test_mode", c.test_mode, control_mode_names);
   v.choice("reward_assignment", c.reward_assignment, reward_assignment_names);
@@ -149,6 +161,8 @@ inline TrainConfig preset_config(std::string_view preset, Algo algo, std::size_t
       throw ConfigError("preset", "preset '" + std::string(preset) + "' does not exist for scenario '" +
                                       std::string(S::name) + "'; expected one of " + names);
     scenario_config<typename S::config_type>(c) = S::options::preset(preset);
+    c.test_seeds = S::options::test_seeds(preset);
+    if (!c.test_seeds.empty()) c.test_episodes = static_cast<std::int64_t>(c.test_seeds.size());
   });
   if (preset == "reference_code") {
     c.agent = reference_code_parameters(algo == Algo::dqn);
@@ -163,6 +177,30 @@ inline TrainConfig preset_config(std::string_view preset, Algo algo, std::size_t
     c.agent.learning_rate = 1e-3;
   }
   return c;
+}
+
+/// A fixed test set: a seed per test episode, each once, none a training episode's.
+inline void validate_test_seeds(const TrainConfig& c) {
+  const auto& seeds = c.test_seeds;
+  if (seeds.empty()) return;
+  if (c.test_episodes > static_cast<std::int64_t>(seeds.size()))
+    throw ConfigError("test_episodes", "key 'test_episodes' = " + std::to_string(c.test_episodes) +
+                                           ": expected at most the " + std::to_string(seeds.size()) +
+                                           " seeds of test_seeds, one per test episode");
+  std::vector<std::uint64_t> sorted = seeds;
+  std::sort(sorted.begin(), sorted.end());
+  if (const auto twice = std::adjacent_find(sorted.begin(), sorted.end()); twice != sorted.end())
+    throw ConfigError("test_seeds", "key 'test_seeds' lists seed " + std::to_string(*twice) +
+                                        " twice; expected each test episode on its own traffic");
+  // The SUMO seeds of this run's training episodes: a test on one of them would test on
+  // traffic the agents learnt from.
+  for (std::int64_t e = 1; e <= c.episodes; ++e) {
+    const std::uint64_t trained = sumo_episode_seed(episode_seed(scenario_seed(c), Phase::training, e));
+    if (std::binary_search(sorted.begin(), sorted.end(), trained))
+      throw ConfigError("test_seeds", "key 'test_seeds' holds " + std::to_string(trained) +
+                                          ", the SUMO seed of training episode " + std::to_string(e) +
+                                          " of this run; expected test seeds no training episode uses");
+  }
 }
 
 /// The library's validators (ranges and cross-key checks of the agent's parameters and the
@@ -198,6 +236,11 @@ inline void validate(const TrainConfig& c, const ConfigLimits& limits = {}) {
                                           "\" with key 'graph_layer' = \"" + std::string(graph_layer_name(c)) +
                                           "\": no such network; expected one of the graph layers with their "
                                           "architectures " + network_choices());
+  if (!network_serves(network_index(c), scenario_name(c)))
+    throw ConfigError("graph_layer", "key 'graph_layer' = \"" + std::string(graph_layer_name(c)) +
+                                         "\" serves only the scenario(s) " + network_scenarios(network_index(c)) +
+                                         ", not scenario '" + std::string(scenario_name(c)) + "'");
+  validate_test_seeds(c);
   const auto& a = c.agent;
   if (a.replay_start_size > a.replay_capacity)  // the library allows it; a training run would never learn
     throw ConfigError("replay_start_size",

@@ -206,6 +206,18 @@ class JsonFieldReader {
   void nested(std::string_view key, Sub& sub) {
     if (const json* v = r_.find(key)) read_object(*v, r_.key_path(key) + ".", sub);
   }
+  template <class Int>
+  void integers(std::string_view key, std::vector<Int>& out, const fields::IntRange& range) {
+    const json* v = r_.find(key);
+    if (!v) return;
+    bool shape = v->is_array();
+    if (shape)
+      for (const auto& e : *v)
+        shape = shape && e.is_number_integer() && range.contains(e.get<std::int64_t>());
+    if (!shape) throw r_.bad(key, *v, "expected an array of integers " + range.text());
+    out.clear();
+    for (const auto& e : *v) out.push_back(static_cast<Int>(e.get<std::int64_t>()));
+  }
   void strings(std::string_view key, std::vector<std::string>& out) {
     const json* v = r_.find(key);
     if (!v) return;
@@ -252,6 +264,10 @@ class JsonFieldWriter {
     ordered_json j = ordered_json::object();
     for_each_field(sub, JsonFieldWriter(j));
     out_[std::string(key)] = std::move(j);
+  }
+  template <class Int>
+  void integers(std::string_view key, const std::vector<Int>& v, const fields::IntRange&) {
+    out_[std::string(key)] = v;
   }
   void strings(std::string_view key, const std::vector<std::string>& v) {
     out_[std::string(key)] = v;

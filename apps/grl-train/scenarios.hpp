@@ -19,9 +19,11 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string_view>
 #include <tuple>
+#include <vector>
 
 namespace grl::train {
 
@@ -30,6 +32,7 @@ namespace grl::train {
 ///  presets     the --preset values it has (the first is the default)
 ///  baselines   the baseline --algo values it runs
 ///  preset(p)   its configuration under preset p (one of presets)
+///  test_seeds(p)  preset p's fixed test seeds (empty: derived from the run's seed)
 template <class Config>
 struct ScenarioOptions;
 
@@ -45,6 +48,8 @@ struct ScenarioOptions<sumo::RampScenarioConfig> {
     if (p == "tuned") c.agent_exit_bonus = 30.0;
     return c;
   }
+  /// Every ramp preset tests on seeds derived from the run's (its published tables).
+  static std::vector<std::uint64_t> test_seeds(std::string_view) { return {}; }
 };
 
 template <>
@@ -52,6 +57,14 @@ struct ScenarioOptions<sumo::MergeScenarioConfig> {
   static constexpr std::array<std::string_view, 2> presets{"paper", "tuned"};
   static constexpr std::array<Algo, 3> baselines{Algo::rule, Algo::passive, Algo::random};
   static sumo::MergeScenarioConfig preset(std::string_view /*paper, tuned: the merge's defaults*/) { return {}; }
+  /// tuned: the study's 20 test episodes, the same traffic for every run and none a training
+  /// episode's (validate_test_seeds checks it); paper: seeds derived from the run's.
+  static std::vector<std::uint64_t> test_seeds(std::string_view p) {
+    std::vector<std::uint64_t> seeds;
+    if (p == "tuned")
+      for (std::uint64_t s = 10'001; s <= 10'020; ++s) seeds.push_back(s);
+    return seeds;
+  }
 };
 
 template <FixedString Name, class Scenario, template <class Sizes, class Backend> class Environment>

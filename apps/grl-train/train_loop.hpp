@@ -183,7 +183,7 @@ class TrainLoop {
         env->set_episode_options({"--fcd-output", std::filesystem::absolute(trajectory_dir / "fcd.xml").string()});
         recorder_.begin();
       }
-      const row_type row = episode<false>(*env, e, episode_seed(scenario_seed(cfg_), Phase::testing, e));
+      const row_type row = episode<false>(*env, e, test_seed(e));
       if (trajectories_) write_text_atomic(trajectory_dir / "actions.csv", recorder_.csv());
       const auto t_io = clock::now();
       log.write(row_values(row));
@@ -192,6 +192,13 @@ class TrainLoop {
       if (detail::stop_signal != 0 && e < cfg_.test_episodes) return stopped();
     }
     return -1;
+  }
+
+  /// SUMO's seed of test episode e (1-based): the configuration's fixed list, else derived
+  /// from the run's seed.
+  std::uint64_t test_seed(std::int64_t e) const {
+    if (!cfg_.test_seeds.empty()) return cfg_.test_seeds.at(static_cast<std::size_t>(e - 1));
+    return episode_seed(scenario_seed(cfg_), Phase::testing, e);
   }
 
   /// The library's episode loop sees the clock and the reward terms through this hook.

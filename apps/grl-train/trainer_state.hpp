@@ -4,6 +4,7 @@
 // configuration is compared with it, and each episode's SUMO seed.
 
 #include "config.hpp"
+#include "episode_seeds.hpp"
 
 #include <grl/io/binary.hpp>
 
@@ -15,9 +16,6 @@ namespace grl::train {
 
 inline constexpr const char* checkpoint_name = "checkpoint.grl";
 
-/// Where a training run is; stored as one byte (0, 1) in the checkpoint and mixed into the
-/// episodes' SUMO seeds.
-enum class Phase : std::uint8_t { training = 0, testing = 1 };
 inline constexpr std::uint32_t trainer_section_version = 1;
 
 /// Seconds spent per part of the run, summed over the episodes (the README's split).
@@ -66,11 +64,12 @@ struct TrainerState {
 };
 
 /// What identifies a run's configuration for resuming: everything but the episode counts
-/// (a resumed run may be given more episodes).
+/// (a resumed run may be given more episodes) and the test seeds (they change no training).
 inline std::string config_key(const TrainConfig& c) {
   ordered_json j = to_json(c);
   j.erase("episodes");
   j.erase("test_episodes");
+  j.erase("test_seeds");
   return j.dump();
 }
 
@@ -96,15 +95,6 @@ inline std::string first_difference(const std::string& in_checkpoint, const std:
          (op.contains("value") ? op.at("value").dump() : std::string("absent")) + " in the configuration";
 }
 
-/// SUMO's seed for an episode: a function of the run seed, the phase and the episode number
-/// only, so a resumed run draws the same traffic (splitmix64 finaliser).
-inline std::uint64_t episode_seed(std::uint64_t run_seed, Phase phase, std::int64_t episode) {
-  std::uint64_t z = run_seed * 0x9e3779b97f4a7c15ULL + static_cast<std::uint64_t>(phase) * 0x632be59bd9b4e019ULL +
-                    static_cast<std::uint64_t>(episode);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
 
 /// A non-finite loss or Q value: the run stops, the last good checkpoint stays.
 class NonFiniteError : public std::runtime_error {

@@ -13,6 +13,7 @@
 #include <string_view>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 using namespace grl::train;
 
@@ -166,8 +167,8 @@ TEST_CASE("graph_layer: the paper's GCN by default, gat and sage read back, self
     CHECK(to_json(c)["graph_layer"] == name);
     CHECK(graph_layer_name(from_text(to_json(c).dump())) == name);
   }
-  check_rejected(R"({"graph_layer": "gin"})", "graph_layer", "expected one of gcn, gat, sage");
-  check_rejected(R"({"graph_layer": 1})", "graph_layer", "expected one of gcn, gat, sage");
+  check_rejected(R"({"graph_layer": "gin"})", "graph_layer", "expected one of gcn, gat, sage, knn_mlp");
+  check_rejected(R"({"graph_layer": 1})", "graph_layer", "expected one of gcn, gat, sage, knn_mlp");
   const TrainConfig s = from_text(R"({"graph_layer": "gcn", "architecture": "self_loops"})");
   CHECK(architecture_name(s) == "self_loops");
   CHECK(network_index(s) == Networks::index_of("gcn_self_loops"));
@@ -181,13 +182,33 @@ TEST_CASE("graph_layer: the paper's GCN by default, gat and sage read back, self
     CHECK(msg.find("'architecture' = \"self_loops\"") != std::string::npos);
     CHECK(msg.find(std::string("'graph_layer' = \"") + layer + "\"") != std::string::npos);
     CHECK(msg.find("no such network") != std::string::npos);
-    CHECK(msg.find("gcn (reference, self_loops), gat (reference), sage (reference)") != std::string::npos);
+    CHECK(msg.find("gcn (reference, self_loops), gat (reference), sage (reference), knn_mlp (reference)") !=
+          std::string::npos);
   }
 }
 
+TEST_CASE("knn_mlp serves the merge only: the ramp refuses it, naming the scenarios it serves") {
+  const TrainConfig m = from_text(R"({"scenario_name": "merge", "graph_layer": "knn_mlp"})");
+  CHECK(network_index(m) == Networks::index_of("knn_mlp"));
+  CHECK(network_serves(network_index(m), "merge"));
+  CHECK_FALSE(network_serves(network_index(m), "ramp"));
+  CHECK(network_serves(Networks::index_of("gcn"), "ramp"));
+  const ConfigError e = error_of(R"({"graph_layer": "knn_mlp"})");
+  const std::string msg = e.what();
+  CAPTURE(msg);
+  CHECK(e.key() == "graph_layer");
+  CHECK(msg.find("serves only the scenario(s) merge, not scenario 'ramp'") != std::string::npos);
+  // Its position column is the merge's x.
+  using Merge = entry_named<Scenarios, "merge">::scenario;
+  using Arch = entry_named<Networks, "knn_mlp">::architecture;
+  using First = std::tuple_element_t<0, grl::Chain<Merge::num_features, float, grl::ForwardOnly,
+                                                    Arch::encoder>::layers_tuple>;
+  static_assert(Merge::feature_names[First::position_column] == "x");
+}
+
 TEST_CASE("the network list: names, the configuration's values and the pairs derive from it") {
-  CHECK(Networks::names == std::array<std::string_view, 4>{"gcn", "gcn_self_loops", "gat", "sage"});
-  CHECK(graph_layer_names == std::array<std::string_view, 3>{"gcn", "gat", "sage"});
+  CHECK(Networks::names == std::array<std::string_view, 5>{"gcn", "gcn_self_loops", "gat", "sage", "knn_mlp"});
+  CHECK(graph_layer_names == std::array<std::string_view, 4>{"gcn", "gat", "sage", "knn_mlp"});
   CHECK(architecture_names == std::array<std::string_view, 2>{"reference", "self_loops"});
   CHECK(network_index("gcn", "self_loops") == 1);
   CHECK(network_index("sage", "reference") == 3);
@@ -247,6 +268,50 @@ TEST_CASE("tuned preset: the paper's scenario and test protocol, the learning se
   jt["scenario"].erase("agent_exit_bonus");
   jp["scenario"].erase("agent_exit_bonus");
   CHECK(jt.dump() == jp.dump());
+}
+
+TEST_CASE("test_seeds: empty for the paper presets, the merge's tuned preset's 20 fixed seeds, checked") {
+  CHECK(make_config(nullptr, {}, "w", limits).test_seeds.empty());
+  ConfigOverrides merge_tuned;
+  merge_tuned.scenario = "merge";
+  merge_tuned.preset = "tuned";
+  const TrainConfig t = make_config(nullptr, merge_tuned, "w", limits);
+  REQUIRE(t.test_seeds.size() == 20);
+  CHECK(t.test_seeds.front() == 10'001);
+  CHECK(t.test_seeds.back() == 10'020);
+  CHECK(t.test_episodes == 20);
+  ConfigOverrides merge_paper;
+  merge_paper.scenario = "merge";
+  CHECK(make_config(nullptr, merge_paper, "w", limits).test_seeds.empty());
+  // Read back exactly, and fewer test episodes than seeds take the first ones.
+  const TrainConfig c = from_text(R"({"test_seeds": [7, 3, 2147483646], "test_episodes": 2})");
+  CHECK(c.test_seeds == std::vector<std::uint64_t>{7, 3, 2147483646});
+  CHECK(from_text(to_json(c).dump()).test_seeds == c.test_seeds);
+  check_rejected(R"({"test_seeds": [1, 2], "test_episodes": 3})", "test_episodes",
+                 "expected at most the 2 seeds of test_seeds");
+  check_rejected(R"({"test_seeds": [5, 6, 5], "test_episodes": 3})", "test_seeds", "lists seed 5 twice");
+  check_rejected(R"({"test_seeds": [-1]})", "test_seeds", "expected an array of integers in [0, 2147483646]");
+  check_rejected(R"({"test_seeds": [2147483647]})", "test_seeds", "in [0, 2147483646]");
+  check_rejected(R"({"test_seeds": [1.5]})", "test_seeds", "expected an array of integers");
+  check_rejected(R"({"test_seeds": 4})", "test_seeds", "expected an array of integers");
+  // A training episode's own traffic is no test: the seed of this run's 3rd training episode.
+  const std::uint64_t trained = sumo_episode_seed(episode_seed(1, Phase::training, 3));
+  check_rejected(R"({"seed": 1, "test_episodes": 1, "test_seeds": [)" + std::to_string(trained) + "]}", "test_seeds",
+                 "the SUMO seed of training episode 3 of this run");
+  // With one episode fewer the same seed is never trained on.
+  CHECK(from_text(R"({"seed": 1, "episodes": 2, "test_episodes": 1, "test_seeds": [)" + std::to_string(trained) +
+                  "]}")
+            .test_seeds.size() == 1);
+}
+
+TEST_CASE("the merge's speed term: the time loss by default, the level on request, others refused") {
+  const TrainConfig d = from_text(R"({"scenario_name": "merge"})");
+  CHECK(scenario_config<grl::sumo::MergeScenarioConfig>(d).speed_term == grl::sumo::MergeSpeedTerm::loss);
+  CHECK(to_json(d)["scenario"]["speed_term"] == "loss");
+  const TrainConfig l = from_text(R"({"scenario_name": "merge", "scenario": {"speed_term": "level"}})");
+  CHECK(scenario_config<grl::sumo::MergeScenarioConfig>(l).speed_term == grl::sumo::MergeSpeedTerm::level);
+  check_rejected(R"({"scenario_name": "merge", "scenario": {"speed_term": "fast"}})", "scenario.speed_term",
+                 "expected one of loss, level");
 }
 
 TEST_CASE("unknown keys are rejected at every level, naming the allowed keys") {

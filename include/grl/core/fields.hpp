@@ -127,6 +127,12 @@ class RangeCheck {
   void nested(std::string_view key, const Sub& sub) const {
     for_each_field(sub, RangeCheck(what_, prefix_ + std::string(key) + "."));
   }
+  template <class Int>
+  void integers(std::string_view key, const std::vector<Int>& v, const IntRange& r) const {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (!r.contains(static_cast<std::int64_t>(v[i])))
+        fail(std::string(key) + "[" + std::to_string(i) + "]", std::to_string(v[i]), "an integer " + r.text());
+  }
   void strings(std::string_view key, const std::vector<std::string>& v) const {
     for (std::size_t i = 0; i < v.size(); ++i)
       if (v[i].empty()) fail(std::string(key) + "[" + std::to_string(i) + "]", "\"\"", "a non-empty string");
