@@ -185,8 +185,8 @@ inline void validate_test_seeds(const TrainConfig& c) {
   if (seeds.empty()) return;
   if (c.test_episodes > static_cast<std::int64_t>(seeds.size()))
     throw ConfigError("test_episodes", "key 'test_episodes' = " + std::to_string(c.test_episodes) +
-                                           ": expected at most the " + std::to_string(seeds.size()) +
-                                           " seeds of test_seeds, one per test episode");
+                                           ": expected at most " + std::to_string(seeds.size()) +
+                                           ", the length of test_seeds (one seed per test episode)");
   std::vector<std::uint64_t> sorted = seeds;
   std::sort(sorted.begin(), sorted.end());
   if (const auto twice = std::adjacent_find(sorted.begin(), sorted.end()); twice != sorted.end())

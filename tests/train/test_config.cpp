@@ -288,7 +288,7 @@ TEST_CASE("test_seeds: empty for the paper presets, the merge's tuned preset's 2
   CHECK(c.test_seeds == std::vector<std::uint64_t>{7, 3, 2147483646});
   CHECK(from_text(to_json(c).dump()).test_seeds == c.test_seeds);
   check_rejected(R"({"test_seeds": [1, 2], "test_episodes": 3})", "test_episodes",
-                 "expected at most the 2 seeds of test_seeds");
+                 "expected at most 2, the length of test_seeds");
   check_rejected(R"({"test_seeds": [5, 6, 5], "test_episodes": 3})", "test_seeds", "lists seed 5 twice");
   check_rejected(R"({"test_seeds": [-1]})", "test_seeds", "expected an array of integers in [0, 2147483646]");
   check_rejected(R"({"test_seeds": [2147483647]})", "test_seeds", "in [0, 2147483646]");

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace grl_test;
@@ -110,6 +111,73 @@ TEST_CASE("the merge's baselines evaluate without a checkpoint at every density"
       CHECK(cells[column_of(lines[0], "collisions")] == "0");
     }
   }
+}
+
+namespace {
+/// The cells of a test.csv's episode rows, without wall_seconds (the last column).
+std::vector<std::vector<std::string>> test_rows(const fs::path& run) {
+  std::vector<std::vector<std::string>> rows;
+  const auto lines = lines_of(slurp(run / "test.csv"));
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    auto cells = split(lines[i]);
+    cells.pop_back();
+    rows.push_back(cells);
+  }
+  return rows;
+}
+}  // namespace
+
+TEST_CASE("test_seeds: every run is tested on the listed traffic, whatever its own seed") {
+  const fs::path dir = fresh_dir("merge_test_seeds");
+  write_text(dir / "config.json", small_merge_config(dir / "sumo", "hard"));
+  auto eval = [&](const std::string& name, const std::string& seed, const std::string& seeds, const std::string& n) {
+    const fs::path out = dir / name;
+    const Outcome r = run_grl_train({"--eval", "--algo", "rule", "--config", (dir / "config.json").string(), "--seed",
+                                     seed, "--set", "test_seeds=" + seeds, "--episodes", n, "--out", out.string(),
+                                     "--quiet"});
+    REQUIRE_MESSAGE(r.status == 0, r.output);
+    return test_rows(out);
+  };
+  const auto fixed1 = eval("fixed1", "1", "[424242,77]", "2");
+  const auto fixed2 = eval("fixed2", "2", "[424242,77]", "2");
+  REQUIRE(fixed1.size() == 2);
+  CHECK(fixed1 == fixed2);  // LC2013 on the same traffic: the same rows
+  // The list's order is the episodes': seed 77 alone gives the second episode's row.
+  const auto alone = eval("alone", "1", "[77]", "1");
+  REQUIRE(alone.size() == 1);
+  CHECK(std::vector(alone[0].begin() + 1, alone[0].end()) == std::vector(fixed1[1].begin() + 1, fixed1[1].end()));
+  // Without a list each run seed tests on traffic of its own.
+  const auto own1 = eval("own1", "1", "[]", "1");
+  const auto own2 = eval("own2", "2", "[]", "1");
+  CHECK(own1 != own2);
+  // More episodes than seeds: refused before anything runs.
+  const Outcome more = run_grl_train({"--eval", "--algo", "rule", "--config", (dir / "config.json").string(), "--set",
+                                      "test_seeds=[5]", "--episodes", "2", "--out", (dir / "more").string(), "--quiet"});
+  CHECK(more.status == 2);
+  CHECK(more.output.find("expected at most 1, the length of test_seeds") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "more" / "test.csv"));
+}
+
+TEST_CASE("scenario.av_lane_change_mode=513 lets a passive AV merge by itself; 512 waits for the agent") {
+  const fs::path dir = fresh_dir("merge_lane_change_mode");
+  write_text(dir / "config.json", small_merge_config(dir / "sumo", "hard"));
+  auto merges = [&](const std::string& mode) {
+    const fs::path out = dir / ("passive-" + mode);
+    const Outcome r = run_grl_train({"--eval", "--algo", "passive", "--config", (dir / "config.json").string(), "--set",
+                                     "scenario.av_lane_change_mode=" + mode, "--set", "scenario.horizon=600",
+                                     "--episodes", "1", "--out", out.string(), "--quiet"});
+    REQUIRE_MESSAGE(r.status == 0, r.output);
+    const auto lines = lines_of(slurp(out / "test.csv"));
+    REQUIRE(lines.size() == 2);
+    const auto cells = split(lines[1]);
+    return std::pair{std::stod(cells[column_of(lines[0], "reward_merge")]),
+                     std::stod(cells[column_of(lines[0], "lane_changes_per_km")])};
+  };
+  const auto [merges_512, changes_512] = merges("512");
+  const auto [merges_513, changes_513] = merges("513");
+  CHECK(changes_512 == 0.0);  // no request, no change: the ramp AVs wait at the lane's end
+  CHECK(changes_513 > 0.0);   // LC2013's strategic changes
+  CHECK(merges_513 > merges_512);
 }
 
 TEST_CASE("what the merge does not have exits 2 naming the key, and writes nothing") {

@@ -76,6 +76,12 @@ struct MergeScenarioConfig {
   // Actions and graph.
   double speed_step = 2.0;       ///< m/s: faster / slower move the AV's target speed by this
   double sensing_range = 50.0;   ///< AV–HV edge when |X_i − X_j| is below this (m)
+  /// SUMO's lane-change mode of the AVs under grl's control (rl, rl_safe). 512: only the
+  /// agent's requests, executed with safe gaps (an AV on the acceleration lane that never asks
+  /// to go left stops at its end); 513 adds LC2013's strategic changes where no request
+  /// conflicts, so a ramp AV merges by itself before the lane ends and the agent's lane
+  /// requests and speeds shape when and where.
+  int av_lane_change_mode = 512;
 
   // Reward.
   MergeRewardWeights weights{};
@@ -164,6 +170,7 @@ void for_each_field(C& c, Visitor&& v) {
   v.real("av_share", c.av_share, Range::unit());
   v.real("speed_step", c.speed_step, Range{0.0, 70.0, true, false});  // m/s
   v.real("sensing_range", c.sensing_range, Range{0.0, 1'000.0});      // m
+  v.integer("av_lane_change_mode", c.av_lane_change_mode, IntRange{0, 4095});  // SUMO's 12-bit lane-change mode
   v.nested("weights", c.weights);
   v.choice("speed_term", c.speed_term, merge_speed_term_names);
   v.real("zone_before", c.zone_before, Range{0.0, 10'000.0});  // m

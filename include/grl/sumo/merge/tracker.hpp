@@ -198,7 +198,7 @@ class MergeTracker {
     ++metrics.departed;
     metrics.ramp_vehicles += ramp ? 1 : 0;
     // HVs and rule-based AVs keep SUMO's default lane-change mode (LC2013 with cooperation).
-    if (av && !sumo_steers_avs(config.mode)) Backend::Vehicle::setLaneChangeMode(id, detail::lane_change_mode_rl);
+    if (av && !sumo_steers_avs(config.mode)) Backend::Vehicle::setLaneChangeMode(id, config.av_lane_change_mode);
     ++events_.departed;
   }
 
