@@ -20,6 +20,8 @@
 
 using grl::sumo::ControlMode;
 using grl::sumo::MergeDensity;
+using grl::sumo::MergeScenarioConfig;
+using grl::sumo::MergeSpeedHold;
 using MergeEnv = grl::sumo::DefaultMergeEnvironment;
 
 namespace {
@@ -187,22 +189,52 @@ TEST_CASE("merge observation agrees with libsumo's getters") {
   CHECK(in_acc > 10);
 }
 
-TEST_CASE("merge actions: slower and faster set a held target speed, a bad action throws") {
-  MergeEnv env(grl_test::merge_config("merge_speed", MergeDensity::easy));
-  env.reset(2);
-  MergeEnv::actions_type a = MergeEnv::actions_type::Zero();
-  // The first main-road AV on a normal edge of the road's first half.
-  int av = -1;
-  for (int step = 0; step < 400 && av < 0; ++step) {
+namespace {
+/// Steps `env` with no-ops until a main-road AV runs fast on a normal edge of the road's first
+/// half; its slot.
+int first_fast_main_av(MergeEnv& env, MergeEnv::actions_type& a) {
+  for (int step = 0; step < 400; ++step) {
     env.step(a);
-    for (int i = 0; i < MergeEnv::num_nodes && av < 0; ++i) {
+    for (int i = 0; i < MergeEnv::num_nodes; ++i) {
       const std::string& id = env.vehicle_id(i);
-      if (env.slots().present_av(i) && id.rfind("main_av", 0) == 0 && env.slots().edge_lanes[static_cast<std::size_t>(i)] > 0 &&
-          env.slots().x[static_cast<std::size_t>(i)] < 100.0 && env.slots().speed[static_cast<std::size_t>(i)] > 20.0) {
-        av = i;
-      }
+      const auto s = static_cast<std::size_t>(i);
+      if (env.slots().present_av(i) && id.rfind("main_av", 0) == 0 && env.slots().edge_lanes[s] > 0 &&
+          env.slots().x[s] < 100.0 && env.slots().speed[s] > 20.0)
+        return i;
     }
   }
+  return -1;
+}
+}  // namespace
+
+TEST_CASE("merge actions: under speed_hold=step a slower lasts while it is asked for") {
+  MergeEnv env(grl_test::merge_config("merge_speed_step", MergeDensity::easy));
+  REQUIRE(env.config().speed_hold == MergeSpeedHold::step);
+  env.reset(2);
+  MergeEnv::actions_type a = MergeEnv::actions_type::Zero();
+  const int av = first_fast_main_av(env, a);
+  REQUIRE(av >= 0);
+  const std::string id = env.vehicle_id(av);
+  const double v0 = libsumo::Vehicle::getSpeed(id);
+  a(av) = 4;  // slower, ten steps in a row: 2 m/s below the speed of each step
+  for (int k = 0; k < 10; ++k) env.step(a);
+  const double slowed = libsumo::Vehicle::getSpeed(id);
+  CHECK(slowed < v0 - 2.0);
+  CHECK(env.slots().speed_set[static_cast<std::size_t>(av)]);
+  a(av) = 0;  // keep: SUMO's car following takes over again and speeds it up
+  env.step(a);
+  CHECK_FALSE(env.slots().speed_set[static_cast<std::size_t>(av)]);
+  for (int k = 0; k < 30; ++k) env.step(a);
+  CHECK(libsumo::Vehicle::getSpeed(id) > slowed + 1.0);
+}
+
+TEST_CASE("merge actions: under speed_hold=held slower and faster set a held target speed, a bad action throws") {
+  MergeScenarioConfig config = grl_test::merge_config("merge_speed", MergeDensity::easy);
+  config.speed_hold = MergeSpeedHold::held;
+  MergeEnv env(config);
+  env.reset(2);
+  MergeEnv::actions_type a = MergeEnv::actions_type::Zero();
+  const int av = first_fast_main_av(env, a);
   REQUIRE(av >= 0);
   const std::string id = env.vehicle_id(av);
   const double v0 = libsumo::Vehicle::getSpeed(id);

@@ -42,6 +42,13 @@ constexpr MergeInflows density_inflows(MergeDensity d) {
 /// A lane's capacity (veh/h): no inflow key may exceed it.
 inline constexpr double merge_lane_capacity = 2200.0;
 
+/// How long a faster / slower target speed lasts. `step`: one agent step; the next keep or
+/// lane request hands the AV back to SUMO's car following, so an AV slows down only while it
+/// keeps asking. `held`: until the next faster / slower, so one slower at a crawl stops the AV
+/// for good (on the development seeds such AVs blocked the road until the horizon).
+enum class MergeSpeedHold : std::uint8_t { step, held };
+inline constexpr std::array<std::string_view, 2> merge_speed_hold_names{"step", "held"};
+
 /// What the reward's speed term measures in the merge zone each step. `loss`: the time its
 /// vehicles lose, Σ (v_i / main limit − 1) × step_length (vehicle-seconds, ≤ 0), so a policy
 /// gains by draining the zone faster. `level`: its mean v / main limit (≥ 0), which pays for
@@ -75,6 +82,7 @@ struct MergeScenarioConfig {
 
   // Actions and graph.
   double speed_step = 2.0;       ///< m/s: faster / slower move the AV's target speed by this
+  MergeSpeedHold speed_hold = MergeSpeedHold::step;
   double sensing_range = 50.0;   ///< AV–HV edge when |X_i − X_j| is below this (m)
   /// SUMO's lane-change mode of the AVs under grl's control (rl, rl_safe). 512: only the
   /// agent's requests, executed with safe gaps (an AV on the acceleration lane that never asks
@@ -169,6 +177,7 @@ void for_each_field(C& c, Visitor&& v) {
   v.real("ramp_inflow", c.ramp_inflow, Range{0.0, merge_lane_capacity});
   v.real("av_share", c.av_share, Range::unit());
   v.real("speed_step", c.speed_step, Range{0.0, 70.0, true, false});  // m/s
+  v.choice("speed_hold", c.speed_hold, merge_speed_hold_names);
   v.real("sensing_range", c.sensing_range, Range{0.0, 1'000.0});      // m
   v.integer("av_lane_change_mode", c.av_lane_change_mode, IntRange{0, 4095});  // SUMO's 12-bit lane-change mode
   v.nested("weights", c.weights);

@@ -123,12 +123,17 @@ class MergeModel : public MergeTracker<Sizes, Backend> {
  private:
   CommandStatus command(int slot, int action, const MergeScenarioConfig& config, MergeMetrics& metrics) {
     const auto s = static_cast<std::size_t>(slot);
-    const auto& slots = this->slots();
+    auto& slots = this->slots();
     const std::string& id = this->vehicle_id(slot);
     if (action == merge_faster || action == merge_slower) {
       const double step = action == merge_faster ? config.speed_step : -config.speed_step;
       Backend::Vehicle::setSpeed(id, std::clamp(slots.speed[s] + step, 0.0, config.main_speed_limit));
+      slots.speed_set[s] = true;
       return CommandStatus::sent;
+    }
+    if (config.speed_hold == MergeSpeedHold::step && slots.speed_set[s]) {
+      Backend::Vehicle::setSpeed(id, -1.0);  // back to SUMO's car following
+      slots.speed_set[s] = false;
     }
     const int lane = slots.edge_lane[s];
     const int target = std::clamp(lane + (action == merge_left ? 1 : 0) - (action == merge_right ? 1 : 0), 0,

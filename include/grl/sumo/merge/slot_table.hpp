@@ -52,6 +52,8 @@ struct MergeSlotTable {
   std::array<bool, size> hard_brake{};
   /// This step's command of an AV slot.
   std::array<CommandStatus, size> command{};
+  /// A faster / slower target speed is in force (SUMO holds it until it is released).
+  std::array<bool, size> speed_set{};
 
   bool present(int slot) const { return status[static_cast<std::size_t>(slot)] == SlotStatus::on_road; }
   bool present_av(int slot) const { return present(slot) && av[static_cast<std::size_t>(slot)]; }
