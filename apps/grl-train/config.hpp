@@ -164,9 +164,11 @@ inline TrainConfig preset_config(std::string_view preset, Algo algo, std::size_t
     c.test_seeds = S::options::test_seeds(preset);
     if (!c.test_seeds.empty()) c.test_episodes = static_cast<std::int64_t>(c.test_seeds.size());
   });
+  const bool per_agent = visit_entry<Scenarios>(
+      scenario, []<class S>(std::type_identity<S>) { return S::options::tuned_learns_per_agent; });
   if (preset == "reference_code") {
     c.agent = reference_code_parameters(algo == Algo::dqn);
-  } else if (preset == "tuned") {
+  } else if (preset == "tuned" && per_agent) {
     // The learning set-up of docs/experiments.md: each AV learns from its own share of the
     // reward (plus the scenario's training-only terms, the ramp's exit bonus), with a 10 s
     // horizon (γ = 0.99), a hard target copy every 1000 steps, per-AV ε and Adam at 1e-3.

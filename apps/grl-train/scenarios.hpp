@@ -33,6 +33,7 @@ namespace grl::train {
 ///  baselines   the baseline --algo values it runs
 ///  preset(p)   its configuration under preset p (one of presets)
 ///  test_seeds(p)  preset p's fixed test seeds (empty: derived from the run's seed)
+///  tuned_learns_per_agent  whether the tuned preset takes the per-AV learning set-up
 template <class Config>
 struct ScenarioOptions;
 
@@ -50,13 +51,22 @@ struct ScenarioOptions<sumo::RampScenarioConfig> {
   }
   /// Every ramp preset tests on seeds derived from the run's (its published tables).
   static std::vector<std::uint64_t> test_seeds(std::string_view) { return {}; }
+  /// tuned learns per AV (its own reward share, γ 0.99, hard target copies, per-AV ε, lr 1e-3:
+  /// docs/experiments.md §4).
+  static constexpr bool tuned_learns_per_agent = true;
 };
 
 template <>
 struct ScenarioOptions<sumo::MergeScenarioConfig> {
   static constexpr std::array<std::string_view, 2> presets{"paper", "tuned"};
   static constexpr std::array<Algo, 3> baselines{Algo::rule, Algo::passive, Algo::random};
-  static sumo::MergeScenarioConfig preset(std::string_view /*paper, tuned: the merge's defaults*/) { return {}; }
+  /// tuned: the AVs' lane-change mode 513, so a ramp AV merges by itself where the agent does
+  /// not ask (docs/experiments.md §10); paper: the defaults.
+  static sumo::MergeScenarioConfig preset(std::string_view p) {
+    sumo::MergeScenarioConfig c;
+    if (p == "tuned") c.av_lane_change_mode = 513;
+    return c;
+  }
   /// tuned: the study's 20 test episodes, the same traffic for every run and none a training
   /// episode's (validate_test_seeds checks it); paper: seeds derived from the run's.
   static std::vector<std::uint64_t> test_seeds(std::string_view p) {
@@ -65,6 +75,9 @@ struct ScenarioOptions<sumo::MergeScenarioConfig> {
       for (std::uint64_t s = 10'001; s <= 10'020; ++s) seeds.push_back(s);
     return seeds;
   }
+  /// tuned keeps the paper's learning set-up (the team reward): per-AV learning jammed the
+  /// road on the development seeds (docs/experiments.md §10).
+  static constexpr bool tuned_learns_per_agent = false;
 };
 
 template <FixedString Name, class Scenario, template <class Sizes, class Backend> class Environment>

@@ -132,7 +132,8 @@ TEST_CASE("merge observation: ego-only features, edges and mask from a slot tabl
 }
 
 TEST_CASE("merge reward: five terms weighted, the zone's speed level, and the per-AV split sums to the total") {
-  MergeScenarioConfig c;  // zone [100, 400]
+  MergeScenarioConfig c;
+  c.zone_before = c.zone_after = 100.0;  // zone [100, 400]
   c.weights = MergeRewardWeights{2.0, 3.0, 5.0, 7.0, 0.5};
   c.speed_term = MergeSpeedTerm::level;
   Table t;
@@ -179,8 +180,11 @@ TEST_CASE("merge reward: five terms weighted, the zone's speed level, and the pe
 }
 
 TEST_CASE("merge reward: the default speed term is the zone's time loss, in vehicle-seconds") {
-  MergeScenarioConfig c;  // zone [100, 400], main limit 30 m/s, step 0.1 s
+  MergeScenarioConfig c;  // main limit 30 m/s, step 0.1 s
   CHECK(c.speed_term == MergeSpeedTerm::loss);
+  CHECK(c.zone_before == 200.0);  // the default zone is the whole road: [0, 600] here
+  CHECK(c.zone_after == 300.0);
+  c.zone_before = c.zone_after = 100.0;  // zone [100, 400]
   Table t;
   put(t, 0, {true, false, 290.0, 1, 12.0});   // 0.4 of the limit: loses 0.6 of a step
   put(t, 1, {false, false, 120.0, 1, 30.0});  // free flow: loses nothing

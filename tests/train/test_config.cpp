@@ -280,6 +280,10 @@ TEST_CASE("test_seeds: empty for the paper presets, the merge's tuned preset's 2
   CHECK(t.test_seeds.front() == 10'001);
   CHECK(t.test_seeds.back() == 10'020);
   CHECK(t.test_episodes == 20);
+  // The merge's tuned: the paper's learning set-up (team reward), AVs on lane-change mode 513.
+  CHECK(t.reward_assignment == RewardAssignment::team);
+  CHECK(t.agent.gamma == make_config(nullptr, {}, "w", limits).agent.gamma);
+  CHECK(scenario_config<grl::sumo::MergeScenarioConfig>(t).av_lane_change_mode == 513);
   ConfigOverrides merge_paper;
   merge_paper.scenario = "merge";
   CHECK(make_config(nullptr, merge_paper, "w", limits).test_seeds.empty());

@@ -94,8 +94,12 @@ struct MergeScenarioConfig {
   // Reward.
   MergeRewardWeights weights{};
   MergeSpeedTerm speed_term = MergeSpeedTerm::loss;
-  double zone_before = 100.0;  ///< the merge zone starts this far before the acceleration lane (m)
-  double zone_after = 100.0;   ///< and ends this far after its end (m)
+  /// The reward's zone starts this far before the acceleration lane (m) and ends zone_after
+  /// beyond its end: at the default geometry the whole road (in_length, out_length), ramp
+  /// included. A narrower zone leaves a queue upstream of it free of charge, and learned
+  /// policies held traffic back there (docs/experiments.md, §10).
+  double zone_before = 200.0;
+  double zone_after = 300.0;
   /// m/s²: a vehicle braking harder than this counts as an emergency brake (a passenger car's
   /// normal maximum deceleration in SUMO; its emergency deceleration is 9 m/s²).
   double emergency_brake_decel = 4.5;
