@@ -158,7 +158,7 @@ TEST_CASE("test_seeds: every run is tested on the listed traffic, whatever its o
   CHECK_FALSE(fs::exists(dir / "more" / "test.csv"));
 }
 
-TEST_CASE("scenario.av_lane_change_mode=513 lets a passive AV merge by itself; 512 waits for the agent") {
+TEST_CASE("scenario.av_lane_change_mode=513 lets a passive AV merge by itself, 512 waits for the agent") {
   const fs::path dir = fresh_dir("merge_lane_change_mode");
   write_text(dir / "config.json", small_merge_config(dir / "sumo", "hard"));
   auto merges = [&](const std::string& mode) {
