@@ -190,9 +190,15 @@ TEST_CASE("merge observation agrees with libsumo's getters") {
 }
 
 namespace {
-/// Steps `env` with no-ops until a main-road AV runs fast on a normal edge of the road's first
-/// half; its slot.
-int first_fast_main_av(MergeEnv& env, MergeEnv::actions_type& a) {
+/// A main-road AV running fast on a normal edge of the road's first half: its slot, id, speed.
+struct FastAv {
+  int slot = -1;
+  std::string id;
+  double speed = 0.0;
+};
+
+/// Steps `env` with no-ops until such an AV is on the road (slot -1 when none comes).
+FastAv first_fast_main_av(MergeEnv& env, MergeEnv::actions_type& a) {
   for (int step = 0; step < 400; ++step) {
     env.step(a);
     for (int i = 0; i < MergeEnv::num_nodes; ++i) {
@@ -200,10 +206,10 @@ int first_fast_main_av(MergeEnv& env, MergeEnv::actions_type& a) {
       const auto s = static_cast<std::size_t>(i);
       if (env.slots().present_av(i) && id.rfind("main_av", 0) == 0 && env.slots().edge_lanes[s] > 0 &&
           env.slots().x[s] < 100.0 && env.slots().speed[s] > 20.0)
-        return i;
+        return {i, id, libsumo::Vehicle::getSpeed(id)};
     }
   }
-  return -1;
+  return {};
 }
 }  // namespace
 
@@ -212,10 +218,8 @@ TEST_CASE("merge actions: under speed_hold=step a slower lasts while it is asked
   REQUIRE(env.config().speed_hold == MergeSpeedHold::step);
   env.reset(2);
   MergeEnv::actions_type a = MergeEnv::actions_type::Zero();
-  const int av = first_fast_main_av(env, a);
+  const auto [av, id, v0] = first_fast_main_av(env, a);
   REQUIRE(av >= 0);
-  const std::string id = env.vehicle_id(av);
-  const double v0 = libsumo::Vehicle::getSpeed(id);
   a(av) = 4;  // slower, ten steps in a row: 2 m/s below the speed of each step
   for (int k = 0; k < 10; ++k) env.step(a);
   const double slowed = libsumo::Vehicle::getSpeed(id);
@@ -234,10 +238,8 @@ TEST_CASE("merge actions: under speed_hold=held slower and faster set a held tar
   MergeEnv env(config);
   env.reset(2);
   MergeEnv::actions_type a = MergeEnv::actions_type::Zero();
-  const int av = first_fast_main_av(env, a);
+  const auto [av, id, v0] = first_fast_main_av(env, a);
   REQUIRE(av >= 0);
-  const std::string id = env.vehicle_id(av);
-  const double v0 = libsumo::Vehicle::getSpeed(id);
   a(av) = 4;  // slower, once
   env.step(a);
   a(av) = 0;  // keep: the target stays
