@@ -1,6 +1,8 @@
 #pragma once
 // The SUMO seeds of a run's episodes: the phases of a run and the seed of each episode.
 
+#include <grl/sumo/seed.hpp>
+
 #include <cstdint>
 
 namespace grl::train {
@@ -19,7 +21,7 @@ inline std::uint64_t episode_seed(std::uint64_t run_seed, Phase phase, std::int6
   return z ^ (z >> 31);
 }
 
-/// The seed SUMO runs an episode with (its --seed is an int: ScenarioEnvironment folds it so).
-inline std::uint64_t sumo_episode_seed(std::uint64_t seed) { return seed % 2147483647ull; }
+/// The seed SUMO runs an episode of seed `seed` with (the environment's fold, grl/sumo/seed.hpp).
+inline std::uint64_t sumo_episode_seed(std::uint64_t seed) { return static_cast<std::uint64_t>(sumo::sumo_seed(seed)); }
 
 }  // namespace grl::train

@@ -10,6 +10,7 @@
 #include <grl/sumo/backend.hpp>
 #include <grl/sumo/load_errors.hpp>
 #include <grl/sumo/scenario.hpp>
+#include <grl/sumo/seed.hpp>
 #include <grl/sumo/session.hpp>
 
 #include <unistd.h>
@@ -190,9 +191,6 @@ class ScenarioEnvironment {
   int simulation_step() const { return model_.simulation_step(); }
   /// True after done or truncated: step() then throws until reset().
   bool episode_over() const { return over_; }
-
-  /// SUMO's --seed is an int: 64-bit seeds are folded deterministically.
-  static int sumo_seed(std::uint64_t seed) { return static_cast<int>(seed % 2147483647ull); }
 
  private:
   void require_running(const char* what) const {
