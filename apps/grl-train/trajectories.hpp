@@ -7,10 +7,11 @@
 //   step: agent step from 1; time: the fcd.xml timestep (s) of the state the action was
 //   chosen in; requested: the action's index (the ramp's 0 left, 1 straight, 2 right; the
 //   merge's 0 keep, 1 left, 2 right, 3 faster, 4 slower); applied: 0 when the safety filter
-//   (rl_safe) dropped the lane change, else 1; lanes: the slot table's (ramp: 0 = rightmost;
+//   (rl_safe) dropped the lane change or it came too soon after the AV's previous one, else 1; lanes: the slot table's (ramp: 0 = rightmost;
 //   merge: 0 = the ramp or the acceleration lane, 1 + i = main lane i), lane_after -1 when the
 //   vehicle left the road in that step; outcome: sent (the change went to SUMO), kept (no
-//   change to make: straight, or no lane beyond the road's edge) or blocked (dropped).
+//   change to make: straight, or no lane beyond the road's edge), blocked (dropped) or held
+//   (within the ramp's min_lane_change_interval of the AV's previous change).
 //
 // The rows are the requests test.csv counts (actions_*, commands_blocked): an AV inside a
 // junction cannot act and has none, and neither has an HV or a baseline whose AVs SUMO steers.
@@ -56,10 +57,11 @@ class ActionRecorder {
       const auto command = slots.command[s];
       if (!present_[s] || command == sumo::CommandStatus::none) continue;
       const bool dropped = command == sumo::CommandStatus::dropped;
-      const char* outcome = dropped ? "blocked" : command == sumo::CommandStatus::sent ? "sent" : "kept";
+      const bool held = command == sumo::CommandStatus::held;
+      const char* outcome = dropped ? "blocked" : held ? "held" : command == sumo::CommandStatus::sent ? "sent" : "kept";
       const int lane_after = slots.present(n) ? slots.lane[s] : -1;
       std::snprintf(line, sizeof line, "%lld,%.2f,%d,%s,%d,%d,%d,%d,%s\n", static_cast<long long>(step_), time_, n,
-                    env.vehicle_id(n).c_str(), requested_[s], dropped ? 0 : 1, lane_before_[s], lane_after, outcome);
+                    env.vehicle_id(n).c_str(), requested_[s], dropped || held ? 0 : 1, lane_before_[s], lane_after, outcome);
       text_ += line;
     }
   }

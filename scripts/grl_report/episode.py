@@ -8,6 +8,19 @@ import statistics
 from .episode_input import ACTIONS, InputError, classify_lane, vehicle_class
 
 BIN_METRES = 25.0
+# A lane change that goes back (opposite to the vehicle's previous change) is a reversal when
+# it comes at most this long after that change: grl-train's lane_change_reversals.
+REVERSAL_WINDOW_S = 5.0
+# FCD times are printed decimals: 8.30 - 3.30 is a hair above 5.0 and must still count.
+TIME_TOLERANCE_S = 1e-6
+
+
+def reversals(changes):
+    """How many of one vehicle's lane changes (in time order, {"time", "from", "to"}) go back:
+    opposite to its previous change and at most REVERSAL_WINDOW_S after it."""
+    return sum(1 for previous, change in zip(changes, changes[1:])
+               if (change["to"] - change["from"]) * (previous["to"] - previous["from"]) < 0
+               and change["time"] - previous["time"] <= REVERSAL_WINDOW_S + TIME_TOLERANCE_S)
 
 
 class EpisodeClock:
@@ -184,7 +197,9 @@ class Episode(EpisodeClock):
                              "av": sum(1 for cls, _ in changes if isinstance(cls, tuple)),
                              "hv": sum(1 for cls, _ in changes if not isinstance(cls, tuple)),
                              "left": sum(1 for _, c in changes if c["to"] > c["from"]),
-                             "right": sum(1 for _, c in changes if c["to"] < c["from"])},
+                             "right": sum(1 for _, c in changes if c["to"] < c["from"]),
+                             "av_reversals": sum(reversals(v["changes"]) for v in self.vehicles.values()
+                                                 if isinstance(v["class"], tuple))},
             "exits": exits,
             "collisions": len(self.collisions) if self.collisions_file else None,
             "vehicle_ends": {vid: v["end"] for vid, v in sorted(self.vehicles.items())},

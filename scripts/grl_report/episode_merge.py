@@ -3,7 +3,7 @@ across the road's edges, lane changes, merges, stops on the acceleration lane an
 
 import statistics
 
-from .episode import EpisodeClock
+from .episode import EpisodeClock, reversals
 from .episode_input import MERGE_LANE, SCENARIO_ACTIONS, InputError
 
 STOPPED_MPS = 0.1  # grl-train's merge failure: a ramp vehicle slower than this before merging
@@ -148,7 +148,11 @@ class MergeEpisode(EpisodeClock):
                              "av": sum(1 for cls, _ in changes if cls and cls[1] == "av"),
                              "hv": sum(1 for cls, _ in changes if not (cls and cls[1] == "av")),
                              "left": sum(1 for _, c in changes if c["to"] > c["from"]),
-                             "right": sum(1 for _, c in changes if c["to"] < c["from"])},
+                             "right": sum(1 for _, c in changes if c["to"] < c["from"]),
+                             # By the lanes counted across the edges: a merge is a change
+                             # to the left, back onto acc_0 one to the right.
+                             "av_reversals": sum(reversals(v["changes"]) for v in self.vehicles.values()
+                                                 if v["class"] and v["class"][1] == "av")},
             "merges": {"total": len(merged), "of_ramp_vehicles": len(ramp),
                        "hv": sum(1 for v in merged if v["class"][1] == "hv"),
                        "av": sum(1 for v in merged if v["class"][1] == "av")},

@@ -19,6 +19,7 @@ NUMBERS = {
                        ("Collisions per test episode", "collisions", 2),
                        ("Emergency brakes per test episode", "emergency_brakes", 2),
                        ("Lane changes per AV-km in the test episodes", "lane_changes_per_km", 2),
+                       ("Lane-change reversals per test episode", "lane_change_reversals", 2),
                        ("Mean speed in the test episodes (m/s)", "mean_speed", 2)),
     "merge": REWARDS + (("Merge success of the test episodes (%)", "merge_success", 1),
                         ("Throughput of the test episodes (veh/h)", "throughput_vph", 1),
@@ -26,7 +27,8 @@ NUMBERS = {
                         ("Ramp delay in the test episodes (s)", "ramp_delay_s", 2),
                         ("Collisions per test episode", "collisions", 2),
                         ("Emergency brakes per test episode", "emergency_brakes", 2),
-                        ("Lane changes per AV-km in the test episodes", "lane_changes_per_km", 2)),
+                        ("Lane changes per AV-km in the test episodes", "lane_changes_per_km", 2),
+                        ("Lane-change reversals per test episode", "lane_change_reversals", 2)),
 }
 
 

@@ -22,12 +22,14 @@ SCENARIO_TASK_METRICS = {
     "ramp": (("own_ramp_exit_rate", "own_ramp_exits", None), ("wrong_exits", "wrong_exits", 1.0),
              ("collisions", "collisions", 1.0), ("emergency_brakes", "emergency_brakes", 1.0),
              ("lane_changes_per_km", "lane_changes_per_km", 1.0),
+             ("lane_change_reversals", "lane_change_reversals", 1.0),
              ("mean_speed", "mean_speed", 1.0)),
     "merge": (("merge_success", "merge_success", 100.0),
               ("throughput_vph", "throughput_vph", 1.0), ("mean_speed", "mean_speed", 1.0),
               ("ramp_delay_s", "ramp_delay_s", 1.0), ("collisions", "collisions", 1.0),
               ("emergency_brakes", "emergency_brakes", 1.0),
-              ("lane_changes_per_km", "lane_changes_per_km", 1.0)),
+              ("lane_changes_per_km", "lane_changes_per_km", 1.0),
+              ("lane_change_reversals", "lane_change_reversals", 1.0)),
 }
 RUN_DESCRIPTION = ("preset", "test_mode", "train_mode", "reward_assignment")
 MUST_AGREE = ("preset", "test_mode")  # runs that differ here are not one experiment

@@ -42,11 +42,13 @@ TASK_COLUMNS = {
     "ramp": (("own_ramp_exit_rate", "own-ramp exit rate (%)", 1), ("wrong_exits", "wrong exits", 2),
              ("collisions", "collisions", 2), ("emergency_brakes", "emergency brakes", 2),
              ("lane_changes_per_km", "lane changes per AV-km", 2),
+             ("lane_change_reversals", "lane-change reversals", 2),
              ("mean_speed", "mean speed (m/s)", 2)),
     "merge": (("merge_success", "merge success (%)", 1), ("throughput_vph", "throughput (veh/h)", 1),
               ("mean_speed", "mean speed (m/s)", 2), ("ramp_delay_s", "ramp delay (s)", 2),
               ("collisions", "collisions", 2), ("emergency_brakes", "emergency brakes", 2),
-              ("lane_changes_per_km", "lane changes per AV-km", 2)),
+              ("lane_changes_per_km", "lane changes per AV-km", 2),
+              ("lane_change_reversals", "lane-change reversals", 2)),
 }
 NO_COLUMN = "–"  # the runs' test.csv has no such column
 # stats key -> its test.csv column (recorded() asks the runs' headers).

@@ -29,7 +29,7 @@ def after_random(train, entry):
 
 
 # The field's measures, columns of the ramp's test.csv a run may lack (then None).
-FIELD = ("emergency_brakes", "lane_changes_per_km", "mean_speed")
+FIELD = ("emergency_brakes", "lane_changes_per_km", "lane_change_reversals", "mean_speed")
 
 
 def per_seed(entry, train, test, num_av):
@@ -55,7 +55,8 @@ def per_seed(entry, train, test, num_av):
 
 
 MERGE_MEANS = ("throughput_vph", "mean_speed", "ramp_delay_s", "collisions",
-               "emergency_brakes", "lane_changes_per_km", "commands_blocked")
+               "emergency_brakes", "lane_changes_per_km", "lane_change_reversals",
+               "commands_blocked")
 
 
 def merge_per_seed(entry, train, test):
@@ -67,8 +68,8 @@ def merge_per_seed(entry, train, test):
                                       *(f"share_{a}" for a in actions), "largest_share")}
     m["test_reward"] = statistics.mean(r["reward"] for r in test)
     m["merge_success"] = 100 * statistics.mean(r["merge_success"] for r in test)
-    for k in MERGE_MEANS:
-        m[k] = statistics.mean(r[k] for r in test)
+    for k in MERGE_MEANS:  # None: the run's test.csv has no such column
+        m[k] = statistics.mean(r[k] for r in test) if k in test[0] else None
     for a in actions:
         cells = [r[f"actions_{a}"] for r in test]
         m[f"share_{a}"] = None if cells[0] is None else 100 * statistics.mean(cells)
@@ -202,5 +203,8 @@ def expected_summary(data):
     assert entries["rule_reference"]["test_reward_vs_always_right"]["method"] == "ratio_of_means"
     assert entries["random"]["test_reward"]["lo"] == entries["random"]["test_reward"]["hi"]
     assert entries["rule"]["share_left"] is None
+    assert entries["rule"]["lane_change_reversals"] is None
+    assert entries["rule"]["lane_changes_per_km"]["n"] == 3
+    assert entries["dqn"]["lane_change_reversals"]["seeds"] == [1, 2]
     assert entries["always_right"]["largest_action"] == "right"
     return entries

@@ -13,16 +13,20 @@ import sys
 COLUMNS = ["episode", "reward", "reward_intention", "reward_speed", "penalty_lane_change",
            "penalty_collision", "loss", "average_q", "steps", "own_ramp_exits", "wrong_exits",
            "collisions", "actions_left", "actions_straight", "actions_right", "commands_blocked",
-           "emergency_brakes", "lane_changes_per_km", "mean_speed", "epsilon", "wall_seconds"]
+           "emergency_brakes", "lane_changes_per_km", "lane_change_reversals", "mean_speed",
+           "epsilon", "wall_seconds"]
 # The ramp's columns of a grl-train that did not log the field's measures yet.
-SHORT_COLUMNS = [c for c in COLUMNS
-                 if c not in ("emergency_brakes", "lane_changes_per_km", "mean_speed")]
+SHORT_COLUMNS = [c for c in COLUMNS if c not in ("emergency_brakes", "lane_changes_per_km",
+                                                 "lane_change_reversals", "mean_speed")]
+# The columns of a grl-train that logged the field's measures but not lane_change_reversals.
+WITHOUT_REVERSALS_COLUMNS = [c for c in COLUMNS if c != "lane_change_reversals"]
 MERGE_COLUMNS = ["episode", "reward", "reward_speed", "reward_merge", "penalty_collision",
                  "penalty_emergency_brake", "penalty_lane_change", "loss", "average_q", "steps",
-                 "collisions", "emergency_brakes", "lane_changes_per_km", "mean_speed",
-                 "merge_success", "ramp_delay_s", "throughput_vph", "actions_keep",
+                 "collisions", "emergency_brakes", "lane_changes_per_km", "lane_change_reversals",
+                 "mean_speed", "merge_success", "ramp_delay_s", "throughput_vph", "actions_keep",
                  "actions_left", "actions_right", "actions_faster", "actions_slower",
                  "commands_blocked", "epsilon", "wall_seconds"]
+MERGE_WITHOUT_REVERSALS_COLUMNS = [c for c in MERGE_COLUMNS if c != "lane_change_reversals"]
 MERGE_ACTIONS = ("keep", "left", "right", "faster", "slower")
 LABELS = {"dqn": "DQN", "d3qn": "D3QN", "d3qn_self_loops": "D3QN, self-loops only",
           "always_right": "Always right", "random": "Random", "rule": "Rule-based",
@@ -35,8 +39,10 @@ SUMO_STEERED = ("rule", "rule_reference")
 SWEEP = {"dqn": [1, 2, 3], "d3qn": [1, 2, 3, 4], "d3qn_self_loops": [1, 2, 3],
          "always_right": [1, 2, 3], "random": [1], "rule": [1, 2, 3], "rule_reference": [1, 2]}
 ORDER = ["dqn", "d3qn", "d3qn_self_loops", "always_right", "random", "rule", "rule_reference"]
-# rule_reference's runs are written with SHORT_COLUMNS: their new columns show "–".
+# rule_reference's runs are written with SHORT_COLUMNS: their new columns show "–". rule's
+# runs and dqn's seed 3 lack only lane_change_reversals: "–" for rule, n=2 for dqn.
 SHORT = ("rule_reference",)
+WITHOUT_REVERSALS = {"rule": (1, 2, 3), "dqn": (3,)}
 RANDOM_STEPS = 250
 EPISODES = 6
 TEST_EPISODES = 3
@@ -88,6 +94,7 @@ def make_run(directory, rng, entry, seed, num_av, config=None, with_test=True,
             "commands_blocked": 0 if entry in SUMO_STEERED else rng.randint(0, 60),
             "emergency_brakes": rng.randint(0, 4),
             "lane_changes_per_km": round(rng.uniform(0, 12), 4),
+            "lane_change_reversals": rng.randint(0, 3),
             "mean_speed": round(rng.uniform(8, 20), 4)})
     if columns is not COLUMNS:  # what the file does not hold, the test must not expect
         test = [{k: v for k, v in r.items() if k in columns} for r in test]
@@ -108,6 +115,13 @@ def make_run(directory, rng, entry, seed, num_av, config=None, with_test=True,
     return train, test if with_test else []
 
 
+def run_columns(entry, seed):
+    """The columns of one run of the synthetic sweep."""
+    if entry in SHORT:
+        return SHORT_COLUMNS
+    return WITHOUT_REVERSALS_COLUMNS if seed in WITHOUT_REVERSALS.get(entry, ()) else COLUMNS
+
+
 def make_sweep(sweep):
     rng = random.Random(7)
     data = {}
@@ -115,7 +129,7 @@ def make_sweep(sweep):
         num_av = 10 if entry == "rule_reference" else 20  # meta.json's denominator is used
         data[entry] = {s: (make_run(os.path.join(sweep, entry, f"seed{s}"), rng, entry, s,
                                     num_av, with_test=not (entry == "d3qn" and s == 4),
-                                    columns=SHORT_COLUMNS if entry in SHORT else COLUMNS),
+                                    columns=run_columns(entry, s)),
                            num_av)
                        for s in SWEEP[entry]}
     # An incomplete run directory without train.csv is ignored; a directory that is no grid
@@ -135,7 +149,8 @@ def merge_shares(rng, entry):
     return tuple(round(x / sum(w), 4) for x in w)
 
 
-def make_merge_run(directory, rng, entry, seed, config=None, with_test=True):
+def make_merge_run(directory, rng, entry, seed, config=None, with_test=True,
+                   columns=MERGE_COLUMNS):
     """A merge run as grl-train --scenario merge writes it: its columns, scenario_name, and
     a meta.json without num_av. Returns (train rows, test rows)."""
     os.makedirs(directory)
@@ -153,15 +168,18 @@ def make_merge_run(directory, rng, entry, seed, config=None, with_test=True):
             "episode": e, "reward": round(rng.uniform(-50, 250), 3), "steps": rng.randint(60, 140),
             "collisions": rng.randint(0, 2), "emergency_brakes": rng.randint(0, 5),
             "lane_changes_per_km": round(rng.uniform(0, 9), 4),
+            "lane_change_reversals": rng.randint(0, 4),
             "mean_speed": round(rng.uniform(10, 25), 4),
             "merge_success": round(rng.uniform(0.3, 1.0), 4),
             "ramp_delay_s": round(rng.uniform(0, 15), 4),
             "throughput_vph": round(rng.uniform(900, 2400), 3),
             **{f"actions_{a}": s and s[i] for i, a in enumerate(MERGE_ACTIONS)},
             "commands_blocked": 0 if entry == "rule" else rng.randint(0, 30)})
-    write_csv(os.path.join(directory, "train.csv"), train, MERGE_COLUMNS)
+    if columns is not MERGE_COLUMNS:  # what the file does not hold, the test must not expect
+        test = [{k: v for k, v in r.items() if k in columns} for r in test]
+    write_csv(os.path.join(directory, "train.csv"), train, columns)
     if with_test:
-        write_csv(os.path.join(directory, "test.csv"), test, MERGE_COLUMNS)
+        write_csv(os.path.join(directory, "test.csv"), test, columns)
     cfg = {"scenario_name": "merge", "algo": entry, "preset": "paper", "train_mode": "rl",
            "test_mode": "rl_safe", "reward_assignment": "team", "architecture": "reference",
            "random_steps": RANDOM_STEPS, "seed": seed,

@@ -6,8 +6,9 @@
 The sweep is built as scripts/sweep --grid lays it out: SWEEP/gamma=G+scenario.horizon=H/
 <entry>/seed<N>/ for G in 0.9, 0.99 and H in 900, 1000 (numbers ordered by value: 900 before
 1000), with dqn, always_right and rule (rule only in two combinations, on seeds 1 and 2:
-ratio of means to always_right; dqn's seed 3 without test.csv in one: n=2), and one run whose
-config.json contradicts its combination's gamma. Checked: every table cell against the
+ratio of means to always_right; dqn's seed 3 without test.csv in one: n=2; rule's runs in one
+without the column lane_change_reversals: "–"), and one run whose config.json contradicts its
+combination's gamma. Checked: every table cell against the
 numbers computed here (expected_numbers.py: per-seed averages by hand, the documented
 bootstrap; the ramp's tables of the field's measures too), the column order, summary.json's numbers, the warning about the contradicting
 run, and that an explicit --reference is refused (exit 2). Everything happens in a fresh
@@ -20,7 +21,7 @@ import random
 
 from expected_numbers import expected_ratio_of_means, expected_stat, per_seed, same
 from fresh_dir import run_checks
-from synthetic_sweep import make_run, run_report
+from synthetic_sweep import COLUMNS, WITHOUT_REVERSALS_COLUMNS, make_run, run_report
 from test_report import check_cell, row_name, table_rows
 
 GAMMAS = ("0.9", "0.99")
@@ -28,6 +29,8 @@ HORIZONS = ("900", "1000")  # in the order of their values, not of their texts
 ENTRIES = ("dqn", "always_right", "rule")
 SEEDS = {"dqn": [1, 2, 3], "always_right": [1, 2, 3], "rule": [1, 2]}
 WRONG = ("gamma=0.99+scenario.horizon=900", "always_right", 2)  # its config.json says 0.5
+# (combination, entry) whose runs come from a grl-train that did not log lane_change_reversals.
+WITHOUT_REVERSALS = ("gamma=0.99+scenario.horizon=900", "rule")
 
 
 def combination(g, h):
@@ -50,9 +53,11 @@ def make_grid(sweep):
                     gamma = 0.5 if (name, entry, seed) == WRONG else float(g)
                     with_test = not (name == combination("0.9", "900") and entry == "dqn"
                                      and seed == 3)
+                    columns = WITHOUT_REVERSALS_COLUMNS if (name, entry) == WITHOUT_REVERSALS \
+                        else COLUMNS
                     rows = make_run(os.path.join(sweep, name, entry, f"seed{seed}"), rng, entry,
                                     seed, 20, {"gamma": gamma, "scenario": {"horizon": int(h)}},
-                                    with_test)
+                                    with_test, columns)
                     data[name][entry][seed] = (*rows, 20)
     return data
 
@@ -102,6 +107,7 @@ def check_grid_report(script, tmp):
                                ("Collisions", "collisions", 2),
                                ("Emergency brakes", "emergency_brakes", 2),
                                ("Lane changes per AV-km", "lane_changes_per_km", 2),
+                               ("Lane-change reversals", "lane_change_reversals", 2),
                                ("Mean speed", "mean_speed", 2)):
         rows = table_rows(md, title)
         assert rows.pop("Entry") == heads, (title, rows)
@@ -112,10 +118,14 @@ def check_grid_report(script, tmp):
                     assert text == "—", (title, name, entry, text)
                     continue
                 seeds = len(data[name][entry])
+                if key == "lane_change_reversals" and (name, entry) == WITHOUT_REVERSALS:
+                    assert want[name][entry][key] is None and text == "–", (name, entry, text)
+                    continue
                 check_cell(text, want[name][entry][key], digits, seeds, (title, name, entry))
     # The cases the grid is built for.
     assert want[combination("0.9", "900")]["dqn"]["test_reward"]["n"] == 2
     assert want[combination("0.9", "900")]["rule"]["versus"]["method"] == "ratio_of_means"
+    assert want[combination("0.9", "900")]["rule"]["lane_change_reversals"]["n"] == 2
 
     with open(os.path.join(sweep, "report", "summary.json")) as f:
         summary = json.load(f)

@@ -8,8 +8,10 @@ The runs are written as grl-train --scenario merge writes them (its test.csv col
 scenario_name in config.json, a meta.json without num_av). Checked against numbers computed
 here (expected_numbers.py: per-seed averages by hand, the documented bootstrap): every cell of
 the merge's tables (merge success as a percentage, throughput, mean speed, ramp delay,
-collisions, emergency brakes, lane changes per km; five action shares), summary.json's
-entries; no ramp-only table (always_right, own-ramp exits) and no reference column. A mixed
+collisions, emergency brakes, lane changes per km, lane-change reversals: "–" for passive,
+whose runs did not log them, n=2 for dqn, one of whose seeds did not; five action shares),
+summary.json's entries; no ramp-only table (always_right, own-ramp exits) and no reference
+column. A mixed
 sweep: one section per scenario, each with the numbers of its own runs only (dqn has ramp
 seeds and merge seeds: never pooled), figures per scenario, a warning. A merge grid over
 scenario.density: the merge's numbers per combination. A config.json naming an unknown
@@ -24,18 +26,22 @@ import random
 
 from expected_numbers import expected_stat, merge_per_seed, per_seed, same
 from fresh_dir import run_checks
-from synthetic_sweep import MERGE_ACTIONS, PNGS, make_merge_run, make_run, run_report
+from synthetic_sweep import (MERGE_ACTIONS, MERGE_COLUMNS, MERGE_WITHOUT_REVERSALS_COLUMNS, PNGS,
+                             make_merge_run, make_run, run_report)
 from test_report import check_cell, row_name, table_rows
 
 # entry -> seeds; d3qn's seed 4 has no test.csv (its test numbers: n=3).
 MERGE_SWEEP = {"dqn": [1, 2, 3], "d3qn": [1, 2, 3, 4], "rule": [1, 2], "passive": [1, 2, 3],
                "random": [1]}
 MERGE_ORDER = ["dqn", "d3qn", "random", "rule", "passive"]  # the grid's order (ENTRIES)
+# The runs written by a grl-train that did not log lane_change_reversals.
+MERGE_WITHOUT_REVERSALS = {"passive": (1, 2, 3), "dqn": (2,)}
 # (stats key, heading, decimals) of the merge's task-metrics table, in its order.
 MERGE_TASK = (("merge_success", "merge success (%)", 1), ("throughput_vph", "throughput (veh/h)", 1),
               ("mean_speed", "mean speed (m/s)", 2), ("ramp_delay_s", "ramp delay (s)", 2),
               ("collisions", "collisions", 2), ("emergency_brakes", "emergency brakes", 2),
-              ("lane_changes_per_km", "lane changes per AV-km", 2))
+              ("lane_changes_per_km", "lane changes per AV-km", 2),
+              ("lane_change_reversals", "lane-change reversals", 2))
 
 
 def expected_entry(entry, by_seed, merge):
@@ -50,8 +56,9 @@ def expected_entry(entry, by_seed, merge):
     return e
 
 
-def check_merge_tables(md, want, seeds_of, section=None):
-    """The merge's tables in report.md (or in its `## Scenario: merge` section)."""
+def check_merge_tables(md, want, seeds_of, section=None, unrecorded=()):
+    """The merge's tables in report.md (or in its `## Scenario: merge` section); `unrecorded`:
+    the (entry, stats key) whose column none of the entry's runs' test.csv has."""
     if section:
         md = md[md.index(section):]
         nxt = md.find("\n## ", 1)
@@ -68,7 +75,10 @@ def check_merge_tables(md, want, seeds_of, section=None):
         check_cell(t4[name][1], e["train_reward"], 1, n, (name, "train"))
         check_cell(t6[name][1], e["test_reward"], 1, n, (name, "test"))
         for i, (key, _, digits) in enumerate(MERGE_TASK):
-            check_cell(task[name][1 + i], e[key], digits, n, (name, key))
+            if (entry, key) in unrecorded:
+                assert e[key] is None and task[name][1 + i] == "–", (name, key, task[name])
+            else:
+                check_cell(task[name][1 + i], e[key], digits, n, (name, key))
         for i, a in enumerate(MERGE_ACTIONS):
             check_cell(act[name][1 + i], e[f"share_{a}"], 1, n, (name, a))
         largest = act[name][6]
@@ -83,12 +93,20 @@ def check_merge_sweep(script, tmp):
     sweep = os.path.join(tmp, "merge")
     rng = random.Random(21)
     data = {e: {s: make_merge_run(os.path.join(sweep, e, f"seed{s}"), rng, e, s,
-                                  with_test=not (e == "d3qn" and s == 4))
+                                  with_test=not (e == "d3qn" and s == 4),
+                                  columns=MERGE_WITHOUT_REVERSALS_COLUMNS
+                                  if s in MERGE_WITHOUT_REVERSALS.get(e, ()) else MERGE_COLUMNS)
                 for s in MERGE_SWEEP[e]} for e in MERGE_ORDER}
     want = {e: expected_entry(e, data[e], True) for e in MERGE_ORDER}
     # The cases the sweep is built for, by hand.
     assert want["d3qn"]["train_reward"]["n"] == 4 and want["d3qn"]["test_reward"]["n"] == 3
     assert want["passive"]["largest_action"] == "keep" and want["rule"]["share_keep"] is None
+    assert want["passive"]["lane_change_reversals"] is None
+    assert want["passive"]["lane_changes_per_km"]["n"] == 3
+    assert want["dqn"]["lane_change_reversals"]["seeds"] == [1, 3]
+    third = data["dqn"][3][1]
+    assert math.isclose(want["dqn"]["lane_change_reversals"]["values"][1],
+                        sum(r["lane_change_reversals"] for r in third) / len(third), rel_tol=1e-12)
     first = data["dqn"][1][1]
     assert math.isclose(want["dqn"]["merge_success"]["values"][0],
                         100 * sum(r["merge_success"] for r in first) / len(first), rel_tol=1e-12)
@@ -112,7 +130,10 @@ def check_merge_sweep(script, tmp):
     with open(os.path.join(out, "report.md")) as f:
         md = f.read()
     assert "Scenario: `merge`. preset: `paper`" in md, md[:400]
-    check_merge_tables(md, want, {e: len(MERGE_SWEEP[e]) for e in MERGE_ORDER})
+    check_merge_tables(md, want, {e: len(MERGE_SWEEP[e]) for e in MERGE_ORDER},
+                       unrecorded={("passive", "lane_change_reversals")})
+    task = table_rows(md, "Task metrics")
+    assert task[row_name("dqn")][-1].endswith(" (n=2)"), task[row_name("dqn")]
     assert "passive" in md and "keep: 100.0 [100.0, 100.0]" in md
 
 
@@ -182,7 +203,8 @@ def check_merge_grid(script, tmp):
                                ("Merge success", "merge_success", 1), ("Throughput", "throughput_vph", 1),
                                ("Mean speed", "mean_speed", 2), ("Ramp delay", "ramp_delay_s", 2),
                                ("Collisions", "collisions", 2), ("Emergency brakes", "emergency_brakes", 2),
-                               ("Lane changes", "lane_changes_per_km", 2)):
+                               ("Lane changes", "lane_changes_per_km", 2),
+                               ("Lane-change reversals", "lane_change_reversals", 2)):
         rows = table_rows(md, title)
         assert rows.pop("Entry") == order, (title, rows)
         for entry in ("dqn", "rule"):

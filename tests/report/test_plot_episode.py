@@ -13,7 +13,9 @@ its clock on the FCD's or one step ahead (as grl-train writes it). The --summary
 from the construction, both PNGs are checked (non-empty, PNG signature), and so are the run
 folder layout (episode-<k>/, --episode, --out), SUMO's collision output (a collision reported on
 two steps is one), the errors (exit 2, naming the file and line) and an --out that cannot be
-written (exit 1, one line naming it). Everything happens in a
+written (exit 1, one line naming it). A second synthetic episode of 0.1 s steps has lane
+changes that go back or not (3 s, 6 s, exactly 5.0 s after the previous change, two the same
+way, an HV's): its av_reversals are known from the construction. Everything happens in a
 fresh directory under WORK_DIR (default TMPDIR), removed at the end.
 """
 
@@ -144,7 +146,8 @@ def check_summary(ep, name, folder):
     assert ep["episode"] == name and ep["dir"] == folder, ep
     assert ep["timesteps"] == END + 1 and ep["time"] == [0.0, END * DT] and ep["lanes"] == 3, ep
     assert ep["vehicles"] == {"total": 7, "hv": 3, "av": 4, "av_ramp_0": 2, "av_ramp_1": 2, "other": 0}, ep
-    assert ep["lane_changes"] == {"total": 1, "av": 1, "hv": 0, "left": 0, "right": 1}, ep
+    assert ep["lane_changes"] == {"total": 1, "av": 1, "hv": 0, "left": 0, "right": 1,
+                                  "av_reversals": 0}, ep
     assert ep["exits"] == EXPECTED_EXITS, ep["exits"]
     assert ep["vehicle_ends"] == EXPECTED_ENDS, ep["vehicle_ends"]
     # The junctions from the FCD alone: the furthest sample on highway_r (10 m steps: 180, 380)
@@ -284,6 +287,47 @@ def check_errors(script, tmp):
     expect_error(script, "one episode's folder", f, "--episode", "1")
 
 
+# id: [(from step, lane)] on highway_0, 0.1 s steps at SPEED. The FCD's times are printed
+# decimals: 8.30 - 3.30 is a hair above 5.0 s, and still within the window.
+REVERSAL_STEP = 0.1
+REVERSAL_STEPS = 180  # 18 s: 180 m, still on highway_0
+REVERSAL_LANES = {
+    "av_0.0": [(0, 1), (20, 2), (50, 1)],           # back after 3 s: a reversal
+    "av_0.1": [(0, 1), (20, 2), (80, 1)],           # back after 6 s: none
+    "av_1.0": [(0, 0), (20, 1), (40, 2)],           # on the same way after 2 s: none
+    "av_1.1": [(0, 2), (33, 1), (83, 2)],           # back after exactly 5.0 s: a reversal
+    "av_0.2": [(0, 0), (10, 1), (30, 0), (50, 1)],  # back and forth, 2 s apart: two
+    "hv.0": [(0, 1), (20, 2), (40, 1)],             # an HV's: not counted
+}
+REVERSAL_COUNTS = {"total": 13, "av": 11, "hv": 2, "left": 8, "right": 5, "av_reversals": 4}
+
+
+def reversal_fcd_xml():
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>', "<fcd-export>"]
+    for step in range(REVERSAL_STEPS + 1):
+        lines.append(f'    <timestep time="{step * REVERSAL_STEP:.2f}">')
+        for vid, lanes in REVERSAL_LANES.items():
+            lane = [u for start, u in lanes if step >= start][-1]
+            pos = SPEED * step * REVERSAL_STEP
+            vtype = vid.split(".")[0]
+            lines.append(f'        <vehicle id="{vid}" x="{pos + X_SHIFT:.2f}" type="{vtype}" '
+                         f'speed="{SPEED:.2f}" pos="{pos:.2f}" lane="highway_0_{lane}"/>')
+        lines.append("    </timestep>")
+    lines.append("</fcd-export>")
+    return "\n".join(lines) + "\n"
+
+
+def check_reversals(script, tmp):
+    folder = os.path.join(tmp, "reversals")
+    os.makedirs(folder)
+    with open(os.path.join(folder, "fcd.xml"), "w") as f:
+        f.write(reversal_fcd_xml())
+    r = run(script, folder, "--summary")
+    assert r.returncode == 0, r
+    [ep] = json.loads(r.stdout)["episodes"]
+    assert ep["lane_changes"] == REVERSAL_COUNTS, ep["lane_changes"]
+
+
 def check_unwritable_out(script, tmp):
     """An --out that cannot be made or written: one line naming it, exit 1, no traceback."""
     folder = os.path.join(tmp, "writable-episode")
@@ -295,5 +339,5 @@ def check_unwritable_out(script, tmp):
 
 
 if __name__ == "__main__":
-    run_checks("plot-episode-", [check_episode_folder, check_run_folder, check_errors,
-                                 check_unwritable_out], "plot-episode test: ok")
+    run_checks("plot-episode-", [check_episode_folder, check_run_folder, check_reversals,
+                                 check_errors, check_unwritable_out], "plot-episode test: ok")

@@ -12,7 +12,9 @@ ramp HV merging, a ramp AV stopping on the acceleration lane and then merging, a
 changing right on in and still on the road at the end; actions.csv has six requests with the
 merge's five actions, one dropped and one after its vehicle left. The --summary's counts,
 lanes, acceleration lane and action bins are compared with the ones known from the
-construction, and the three PNGs are checked. The real episode is SUMO's (the on-ramp recipe:
+construction, and the three PNGs are checked. A second synthetic episode has AV lane changes
+that go back or not (3 s, 6 s, exactly 5 s after the previous change; a merge followed by a
+change the same way, a merge undone and redone; an HV's): its av_reversals are known. The real episode is SUMO's (the on-ramp recipe:
 in 200 m, acc 100 m, out 300 m, a ramp of about 130 m, explicit connections; 16 vehicles of
 the four flows in light traffic, 0.5 s steps): its vehicle counts are the flows', every ramp
 vehicle merges, and the acceleration lane is where net.xml's lane shapes put it. An fcd.xml
@@ -49,9 +51,24 @@ VEHICLES = {
 }
 
 
-def state(vid, t):
+# Vehicles of the same form whose lane changes go back or not; all depart at 0 s, at 10 m/s a
+# change 30 m after the previous one comes 3 s after it.
+REVERSAL_VEHICLES = {
+    "main_av.0": ("av", 0, 0.0, [(0, 1), (50, 2), (80, 1)], None, None),    # back after 3 s: one
+    "main_av.1": ("av", 0, 0.0, [(0, 1), (50, 2), (110, 1)], None, None),   # back after 6 s: none
+    "main_av.2": ("av", 0, 0.0, [(0, 2), (100, 1), (150, 2)], None, None),  # after exactly 5 s: one
+    # A merge (acc_0 to main lane 1, to the left) and on to the left 2 s later: none.
+    "ramp_av.0": ("av", 0, RAMP_START, [(0, 0), (230, 1), (250, 2)], None, None),
+    # A merge, back onto acc_0 3 s later and merging again 2 s after that: two.
+    "ramp_av.1": ("av", 0, RAMP_START, [(0, 0), (230, 1), (260, 0), (280, 1)], None, None),
+    "main_hv.0": ("hv", 0, 0.0, [(0, 2), (100, 1), (130, 2)], None, None),  # an HV's: not counted
+}
+REVERSAL_COUNTS = {"total": 13, "av": 11, "hv": 2, "left": 8, "right": 5, "av_reversals": 4}
+
+
+def state(vid, t, vehicles=VEHICLES):
     """(position, speed) of `vid` at time t (before its departure: None)."""
-    _, depart, s0, _, stop, _ = VEHICLES[vid]
+    _, depart, s0, _, stop, _ = vehicles[vid]
     if t < depart:
         return None
     s = s0 + SPEED * (t - depart)
@@ -63,9 +80,9 @@ def state(vid, t):
     return s, SPEED
 
 
-def where(vid, s):
+def where(vid, s, vehicles=VEHICLES):
     """(lane id, pos, x) at position s, None once it left the road or vanished."""
-    _, _, s0, lanes, _, vanish = VEHICLES[vid]
+    _, _, s0, lanes, _, vanish = vehicles[vid]
     lane = [u for start, u in lanes if s >= start][-1]
     if (vanish is not None and s >= vanish) or s > ROAD_END:
         return None
@@ -83,14 +100,14 @@ def where(vid, s):
     return f"out_{lane - 1}", s - OUT_START, x
 
 
-def fcd_xml():
+def fcd_xml(vehicles=VEHICLES):
     lines = ['<?xml version="1.0" encoding="UTF-8"?>', "<fcd-export>"]
     for step in range(END + 1):
         t = step * DT
         lines.append(f'    <timestep time="{t:.2f}">')
-        for vid, (vtype, *_rest) in VEHICLES.items():
-            st = state(vid, t)
-            w = where(vid, st[0]) if st else None
+        for vid, (vtype, *_rest) in vehicles.items():
+            st = state(vid, t, vehicles)
+            w = where(vid, st[0], vehicles) if st else None
             if w is None:
                 continue
             lane, pos, x = w
@@ -119,7 +136,7 @@ EXPECTED = {
     "acceleration_lane": [ACC_START, 290.0],
     "vehicles": {"total": 6, "hv": 3, "av": 3, "main_hv": 2, "main_av": 1, "ramp_hv": 1, "ramp_av": 2,
                  "other": 0},
-    "lane_changes": {"total": 4, "av": 2, "hv": 2, "left": 3, "right": 1},
+    "lane_changes": {"total": 4, "av": 2, "hv": 2, "left": 3, "right": 1, "av_reversals": 0},
     "merges": {"total": 2, "of_ramp_vehicles": 3, "hv": 1, "av": 1},
     "stopped_on_acceleration_lane": 1, "stopped_on_ramp": 0,
     "ends": {"road_end": 4, "on_road_at_end": 1, "vanished": 1},
@@ -166,6 +183,18 @@ def check_synthetic(script, tmp):
     r = run(script, folder)
     assert r.returncode == 2 and "line 2: requested='5' is not one of 0 (keep), 1 (left), 2 (right), " \
         "3 (faster), 4 (slower)" in r.stderr, r
+
+
+def check_reversals(script, tmp):
+    folder = os.path.join(tmp, "merge-reversals")
+    os.makedirs(folder)
+    with open(os.path.join(folder, "fcd.xml"), "w") as f:
+        f.write(fcd_xml(REVERSAL_VEHICLES))
+    r = run(script, folder, "--summary")
+    assert r.returncode == 0, r
+    [ep] = json.loads(r.stdout)["episodes"]
+    assert ep["scenario"] == "merge" and ep["lane_changes"] == REVERSAL_COUNTS, ep["lane_changes"]
+    assert ep["merges"] == {"total": 2, "of_ramp_vehicles": 2, "hv": 0, "av": 2}, ep["merges"]
 
 
 def check_neither_scenario(script, tmp):
@@ -248,5 +277,6 @@ def check_real_sumo(script, tmp):
 
 
 if __name__ == "__main__":
-    run_checks("plot-merge-episode-", [check_synthetic, check_neither_scenario, check_real_sumo],
+    run_checks("plot-merge-episode-", [check_synthetic, check_reversals, check_neither_scenario,
+                                       check_real_sumo],
                "plot-merge-episode test: ok")

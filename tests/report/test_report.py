@@ -5,7 +5,8 @@
 
 Every number of summary.json and of report.md's tables is compared with one computed without
 the script's code (expected_numbers.py), the field's measures of the task-metrics table too
-("–" for rule_reference, whose runs' test.csv lacks those columns). Also: the four PNGs, the preset/test_mode line, the
+("–" for rule_reference, whose runs' test.csv lacks those columns, and for rule's
+lane-change reversals, which its runs did not log; n=2 for dqn's, one of its seeds did not). Also: the four PNGs, the preset/test_mode line, the
 warning about a directory that is no grid entry, and the TorchGRL overlay from a given
 directory, from the repository's docs/reference by default, and none with `--reference none`.
 Everything happens in a fresh directory under WORK_DIR (default TMPDIR), removed at the end.
@@ -19,7 +20,8 @@ import statistics
 
 from expected_numbers import FIELD, expected_stat, expected_summary, reference_numbers, same
 from fresh_dir import run_checks
-from synthetic_sweep import B, LABELS, ORDER, PNGS, SEED, SHORT, SWEEP, make_sweep, run_report
+from synthetic_sweep import (B, LABELS, ORDER, PNGS, SEED, SWEEP, make_sweep, run_columns,
+                             run_report)
 
 CELL = re.compile(r"^(-?\d+\.(\d+)) \[(-?\d+\.\d+), (-?\d+\.\d+)\]( \(n=(\d+)\))?$")
 
@@ -95,12 +97,12 @@ def check_markdown(md, entries, with_reference):
             f"ratio of means ({v['n']} vs {v['n_always_right']} seeds)"
         assert len(vs[name]) == 3 and vs[name][2] == how, (name, vs[name])
         check_cell(vs[name][1], v, 1, n, (name, "vs always_right"))
-        assert len(task[name]) == 7, (name, task[name])
+        assert len(task[name]) == 8, (name, task[name])
         check_cell(task[name][1], e["own_ramp_exit_rate"], 1, n, (name, "own-ramp"))
         check_cell(task[name][2], e["wrong_exits"], 2, n, (name, "wrong exits"))
         check_cell(task[name][3], e["collisions"], 2, n, (name, "collisions"))
         for i, k in enumerate(FIELD):
-            if entry in SHORT:  # its runs' test.csv has no such column
+            if all(k not in run_columns(entry, s) for s in SWEEP[entry]):  # no test.csv has it
                 assert e[k] is None and task[name][4 + i] == "–", (name, k, task[name])
             else:
                 check_cell(task[name][4 + i], e[k], 2, n, (name, k))
@@ -116,11 +118,16 @@ def check_markdown(md, entries, with_reference):
         check_cell(act[name][5], e["commands_blocked"], 1, n, (name, "commands blocked"))
     assert table_rows(md, "Task metrics")["Entry"][1:] == [
         "own-ramp exit rate (%)", "wrong exits", "collisions", "emergency brakes",
-        "lane changes per AV-km", "mean speed (m/s)"], table_rows(md, "Task metrics")["Entry"]
+        "lane changes per AV-km", "lane-change reversals", "mean speed (m/s)"], \
+        table_rows(md, "Task metrics")["Entry"]
     # always_right against itself, and the rows the sweep was built for, spelled out.
     assert vs[row_name("always_right")][1] == "100.0 [100.0, 100.0]", vs
     assert act[row_name("rule")][1:5] == ["n/a"] * 4, act[row_name("rule")]
     assert t6[row_name("d3qn")][1].endswith(" (n=3)"), t6[row_name("d3qn")]
+    reversals = 4 + FIELD.index("lane_change_reversals")
+    assert task[row_name("rule")][reversals] == "–", task[row_name("rule")]
+    assert task[row_name("rule")][reversals - 1] != "–", task[row_name("rule")]
+    assert task[row_name("dqn")][reversals].endswith(" (n=2)"), task[row_name("dqn")]
 
 
 def check_main_sweep(script, tmp):

@@ -1,6 +1,7 @@
 # The libsumo adapter. Reward terms and tensors are pure functions: tested without SUMO.
 grl_add_doctest(sumo_terms SOURCES test_terms.cpp)
 grl_add_doctest(sumo_merge_terms SOURCES test_merge_terms.cpp)
+grl_add_doctest(sumo_metrics SOURCES test_metrics.cpp)
 
 if(GRL_HAVE_SUMO)
   # Real SUMO; one live simulation per process, and ctest runs each TEST_CASE as its own

@@ -9,7 +9,9 @@
 #include <doctest/doctest.h>
 
 #include <array>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
@@ -57,6 +59,9 @@ struct EpisodeLog {
   bool truncated = false;
   long requested[3] = {0, 0, 0};  // actions of AVs that could act (on an edge), per action
   int penalised_changes = 0;
+  int reversals = 0;  // changes back within 5 s of the previous change, from the lane one-hot
+  int shortest_change_gap = std::numeric_limits<int>::max();  // agent steps between an AV's changes
+  int held = 0;       // lane changes held back by min_lane_change_interval
   double intention_abs_sum = 0.0;
 };
 
@@ -67,6 +72,8 @@ EpisodeLog run_episode(Env& env, std::uint64_t seed, std::uint32_t action_seed) 
   Env::observation_type prev = env.reset(seed);
   std::array<int, Env::num_nodes> last_change;
   last_change.fill(-1000000);
+  std::array<int, Env::num_nodes> last_direction{};
+  const int reversal_steps = static_cast<int>(std::lround(5.0 / cfg.step_length));
   for (int t = 1;; ++t) {
     const auto& a = actions.next();
     for (int i = Env::num_hv; i < Env::num_nodes; ++i)
@@ -94,8 +101,13 @@ EpisodeLog run_episode(Env& env, std::uint64_t seed, std::uint32_t action_seed) 
       ++avs;
       intention += expected_intention(env, o, i);
       if (prev.mask(i) == 1 && lane_of(prev, i) != lane_of(o, i)) {
-        penalised += (t - last_change[static_cast<std::size_t>(i)] < cfg.lane_change_window) ? 1 : 0;
-        last_change[static_cast<std::size_t>(i)] = t;
+        const auto si = static_cast<std::size_t>(i);
+        const int direction = lane_of(o, i) > lane_of(prev, i) ? 1 : -1;
+        penalised += (t - last_change[si] < cfg.lane_change_window) ? 1 : 0;
+        log.shortest_change_gap = std::min(log.shortest_change_gap, t - last_change[si]);
+        log.reversals += (direction == -last_direction[si] && t - last_change[si] <= reversal_steps) ? 1 : 0;
+        last_change[si] = t;
+        last_direction[si] = direction;
       }
     }
     log.av_speed_sum += speed * cfg.av_max_speed;
@@ -105,6 +117,7 @@ EpisodeLog run_episode(Env& env, std::uint64_t seed, std::uint32_t action_seed) 
     REQUIRE(terms.intention == doctest::Approx(intention).epsilon(1e-4));
     log.intention_abs_sum += std::abs(intention);
     log.penalised_changes += penalised;
+    for (const auto command : env.slots().command) log.held += command == grl::sumo::CommandStatus::held ? 1 : 0;
     prev = o;
     if (r.done || r.truncated) {
       log.done = r.done;
@@ -124,6 +137,7 @@ void check_metrics_match_log(const Env& env, const EpisodeLog& log) {
   CHECK(m.total_reward == doctest::Approx(total));
   CHECK(m.collisions >= collisions);  // metrics also count the warm-up
   CHECK(m.av_speed_samples == log.av_speed_samples);
+  CHECK(m.lane_change_reversals == log.reversals);
   CHECK(m.mean_av_speed() == doctest::Approx(log.av_speed_sum / static_cast<double>(log.av_speed_samples)).epsilon(1e-5));
   CHECK(m.departed_hv == Env::num_hv);
   CHECK(m.departed_av == Env::num_av);
@@ -163,11 +177,27 @@ TEST_CASE("RL episode under random actions: metrics, intention and lane-change t
   CHECK(log.done);
   check_metrics_match_log(env, log);
   CHECK(log.penalised_changes > 0);  // random actions change lanes often
+  CHECK(log.reversals > 0);          // and back
   CHECK(log.intention_abs_sum > 1.0);
   const auto& m = env.metrics();
   CHECK(m.own_ramp_exits >= 1);
   CHECK(m.highway_end_exits >= 1);  // random lane choice misses ramps
   CHECK(m.wrong_ramp_exits == 0);   // the router only ever sends an AV to its own ramp
+  CHECK(log.held == 0);
+}
+
+TEST_CASE("min_lane_change_interval: no AV changes lane twice within it, the requests in between are held") {
+  auto cfg = grl_test::sumo_config("episode_interval");
+  cfg.min_lane_change_interval = 6.0;  // 60 steps, beyond the 5 s of a reversal
+  Env env(cfg);
+  const EpisodeLog log = run_episode(env, 5, 2);
+  CHECK(log.done);
+  check_metrics_match_log(env, log);
+  CHECK(log.held > 0);
+  CHECK(log.shortest_change_gap >= 60);
+  CHECK(log.shortest_change_gap < 1000);  // some AV did change twice
+  CHECK(log.reversals == 0);
+  CHECK(log.penalised_changes == 0);  // w_LC's window (50 steps) lies within the interval
 }
 
 TEST_CASE("tensors at sampled steps equal libsumo's getters, adjacency and mask rules hold") {

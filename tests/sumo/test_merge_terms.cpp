@@ -221,16 +221,17 @@ TEST_CASE("merge reward terms and metrics by name, in the logs' order") {
     values.push_back(static_cast<double>(v));
   };
   for_each_metric(m, collect);
-  CHECK(names == std::vector<std::string>{"collisions", "emergency_brakes", "lane_changes_per_km", "mean_speed",
-                                          "merge_success", "ramp_delay_s", "throughput_vph", "actions_keep",
+  CHECK(names == std::vector<std::string>{"collisions", "emergency_brakes", "lane_changes_per_km",
+                                          "lane_change_reversals", "mean_speed", "merge_success", "ramp_delay_s", "throughput_vph", "actions_keep",
                                           "actions_left", "actions_right", "actions_faster", "actions_slower",
                                           "commands_blocked"});
-  for (std::size_t k = 7; k < 12; ++k) CHECK(std::isnan(values[k]));  // no action counted yet
-  CHECK(values[4] == 0.0);
+  for (std::size_t k = 8; k < 13; ++k) CHECK(std::isnan(values[k]));  // no action counted yet
+  CHECK(values[5] == 0.0);
 
   m.collisions = 1;
   m.av_lane_changes = 3;
   m.av_distance_m = 1500.0;
+  m.lane_change_reversals = 2;
   m.speed_sum = 200.0;
   m.speed_samples = 8;
   m.ramp_vehicles = 4;
@@ -245,7 +246,7 @@ TEST_CASE("merge reward terms and metrics by name, in the logs' order") {
   names.clear();
   values.clear();
   for_each_metric(m, collect);
-  CHECK(values == std::vector<double>{1, 0, 2.0, 25.0, 0.75, 4.0, 900.0, 0.75, 0, 0, 0.25, 0, 5});
+  CHECK(values == std::vector<double>{1, 0, 2.0, 2, 25.0, 0.75, 4.0, 900.0, 0.75, 0, 0, 0.25, 0, 5});
 }
 
 TEST_CASE("merge validation: each refusal names its key") {

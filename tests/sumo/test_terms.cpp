@@ -104,6 +104,31 @@ TEST_CASE("compute_agent_rewards: each AV's share by hand, shares add up to the 
   CHECK(r(av0) == doctest::Approx(2.0 * 0.75 + 0.5 * 0.5 / 3 - shared));  // the others unchanged
   CHECK(r.sum() == doctest::Approx(compute_reward(t, c, 2).total).epsilon(1e-12));  // +7 and -7 cancel
 
+  // The lane-change cost: every change of the AV's own, penalised by the window or not; not
+  // part of the team total either.
+  c.agent_lane_change_cost = 1.5;
+  t.lane_changed[static_cast<std::size_t>(av0)] = true;      // outside the window
+  t.lane_changed[static_cast<std::size_t>(av0 + 1)] = true;  // inside it: w_LC as well
+  compute_agent_rewards(t, c, r);
+  CHECK(r(av0) == doctest::Approx(2.0 * 0.75 + 0.5 * 0.5 / 3 - 1.5 - shared));
+  CHECK(r(av0 + 1) == doctest::Approx(2.0 * -0.5 + 0.5 * 1.0 / 3 - 0.25 - 1.5 - shared));
+  CHECK(r(av0 + 2) == doctest::Approx(-4.0 - shared));
+  CHECK(r.sum() == doctest::Approx(compute_reward(t, c, 2).total - 3.0).epsilon(1e-12));
+  c.agent_lane_change_cost = 0.0;
+  t.lane_changed.fill(false);
+
+  // The hard-brake cost: an AV's own onsets only (the HV's is no AV's share).
+  c.agent_hard_brake_cost = 2.5;
+  t.hard_brake[static_cast<std::size_t>(av0 + 2)] = true;
+  t.hard_brake[0] = true;
+  compute_agent_rewards(t, c, r);
+  CHECK(r(av0) == doctest::Approx(2.0 * 0.75 + 0.5 * 0.5 / 3 - shared));
+  CHECK(r(av0 + 2) == doctest::Approx(-4.0 - 2.5 - shared));
+  CHECK(r.head(Sizes::num_hv).isZero());
+  CHECK(r.sum() == doctest::Approx(compute_reward(t, c, 2).total - 2.5).epsilon(1e-12));
+  c.agent_hard_brake_cost = 0.0;
+  t.hard_brake.fill(false);
+
   // No AV on the highway: only exit events, no division by zero.
   Table empty;
   empty.status[static_cast<std::size_t>(av0)] = SlotStatus::left;

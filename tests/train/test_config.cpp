@@ -117,7 +117,9 @@ TEST_CASE("to_json and make_config round-trip every value exactly") {
           "architecture": "self_loops",
           "scenario": {"ramp_positions": [150.5, 333.25], "hv_max_speed": 13.7, "hv_hv_edges": true,
                        "horizon": 77, "work_dir": "/tmp/x", "av_rule_lane_change_mode": 1621,
-                       "netconvert": "/opt/netconvert", "agent_exit_bonus": 2.5}})");
+                       "netconvert": "/opt/netconvert", "agent_exit_bonus": 2.5,
+                       "agent_lane_change_cost": 0.75, "agent_hard_brake_cost": 1.25,
+                       "min_lane_change_interval": 4.5}})");
   const std::string text = to_json(a).dump();
   const TrainConfig b = from_text(text);
   CHECK(to_json(b).dump() == text);
@@ -138,6 +140,9 @@ TEST_CASE("to_json and make_config round-trip every value exactly") {
   CHECK(b.reward_assignment == RewardAssignment::per_agent);
   CHECK(architecture_name(b) == "self_loops");
   CHECK(ramp(b).agent_exit_bonus == 2.5);
+  CHECK(ramp(b).agent_lane_change_cost == 0.75);
+  CHECK(ramp(b).agent_hard_brake_cost == 1.25);
+  CHECK(ramp(b).min_lane_change_interval == 4.5);
 }
 
 TEST_CASE("defaults: train without, test with the safety filter, team reward, the paper's network") {
@@ -151,6 +156,15 @@ TEST_CASE("defaults: train without, test with the safety filter, team reward, th
   check_rejected(R"({"reward_assignment": "shared"})", "reward_assignment", "expected one of team, per_agent");
   check_rejected(R"({"architecture": "gat"})", "architecture", "expected one of reference, self_loops");
   check_rejected(R"({"scenario": {"agent_exit_bonus": -1}})", "scenario.agent_exit_bonus", "expected a number >= 0");
+  CHECK(ramp(c).agent_lane_change_cost == 0.0);
+  CHECK(ramp(c).agent_hard_brake_cost == 0.0);
+  check_rejected(R"({"scenario": {"agent_hard_brake_cost": -1}})", "scenario.agent_hard_brake_cost",
+                 "expected a number >= 0");
+  CHECK(ramp(c).min_lane_change_interval == 0.0);
+  check_rejected(R"({"scenario": {"agent_lane_change_cost": -0.5}})", "scenario.agent_lane_change_cost",
+                 "expected a number >= 0");
+  check_rejected(R"({"scenario": {"min_lane_change_interval": -1}})", "scenario.min_lane_change_interval",
+                 "expected a number in [0, 3600]");
 }
 
 TEST_CASE("graph_layer: the paper's GCN by default, gat and sage read back, self_loops only with gcn") {

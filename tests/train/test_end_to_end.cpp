@@ -27,7 +27,7 @@ const std::vector<std::string> columns{
     "episode", "reward", "reward_intention", "reward_speed", "penalty_lane_change",
     "penalty_collision", "loss", "average_q", "steps", "own_ramp_exits", "wrong_exits",
     "collisions", "actions_left", "actions_straight", "actions_right", "commands_blocked",
-    "emergency_brakes", "lane_changes_per_km", "mean_speed", "epsilon", "wall_seconds"};
+    "emergency_brakes", "lane_changes_per_km", "lane_change_reversals", "mean_speed", "epsilon", "wall_seconds"};
 
 std::size_t column(const std::string& name) {
   const auto it = std::find(columns.begin(), columns.end(), name);

@@ -25,7 +25,8 @@ TEST_CASE("the ramp's columns are the logs' header, in their order") {
       "episode",      "reward",           "reward_intention", "reward_speed",   "penalty_lane_change",
       "penalty_collision", "loss",        "average_q",        "steps",          "own_ramp_exits",
       "wrong_exits",  "collisions",       "actions_left",     "actions_straight", "actions_right",
-      "commands_blocked", "emergency_brakes", "lane_changes_per_km", "mean_speed", "epsilon", "wall_seconds"};
+      "commands_blocked", "emergency_brakes", "lane_changes_per_km", "lane_change_reversals", "mean_speed",
+      "epsilon",      "wall_seconds"};
   CHECK(episode_columns<Ramp>() == expected);
   CHECK(episode_column_count<Ramp> == expected.size());
 }
@@ -47,6 +48,7 @@ TEST_CASE("a row written by a MetricsLog reads back equal, integers as integers,
   row.metrics.emergency_brakes = 2;
   row.metrics.av_lane_changes = 5;
   row.metrics.av_distance_m = 2500.0;  // 2 per km
+  row.metrics.lane_change_reversals = 4;
   row.metrics.speed_sum = 30.0;
   row.metrics.speed_samples = 4;
   row.epsilon = 0.3;
@@ -61,10 +63,10 @@ TEST_CASE("a row written by a MetricsLog reads back equal, integers as integers,
   std::getline(in, line);
   const auto back = parse_episode_row<Ramp>(line);
   const std::vector<double> expected{7, 1234.5, -0.25, 1.0 / 3.0, 12, 0, NAN, 2.75, 852, 19, 1, 0,
-                                     0.125, 0.5, 0.375, 3, 2, 2.0, 7.5, 0.3, 0.0625};
+                                     0.125, 0.5, 0.375, 3, 2, 2.0, 4, 7.5, 0.3, 0.0625};
   REQUIRE(back.size() == expected.size());
   const std::vector<bool> integer{true, false, false, false, false, false, false, false, true, true, true, true,
-                                  false, false, false, true, true, false, false, false, false};
+                                  false, false, false, true, true, false, true, false, false, false};
   for (std::size_t i = 0; i < expected.size(); ++i) {
     CAPTURE(i);
     CHECK(back[i].is_integer() == integer[i]);
@@ -78,12 +80,12 @@ TEST_CASE("a row written by a MetricsLog reads back equal, integers as integers,
 }
 
 TEST_CASE("a line that is not a row is refused naming the column") {
-  const std::string good = "1,2,0,0,0,0,,,5,0,0,0,,,,0,0,0,0,0,1";
+  const std::string good = "1,2,0,0,0,0,,,5,0,0,0,,,,0,0,0,0,0,0,1";
   CHECK(parse_episode_row<Ramp>(good)[8].integer() == 5);
-  CHECK_THROWS_WITH_AS(parse_episode_row<Ramp>("1,x,0,0,0,0,,,5,0,0,0,,,,0,0,0,0,0,1"),
+  CHECK_THROWS_WITH_AS(parse_episode_row<Ramp>("1,x,0,0,0,0,,,5,0,0,0,,,,0,0,0,0,0,0,1"),
                        doctest::Contains("column 'reward' holds 'x'"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(parse_episode_row<Ramp>("1,2,0"), doctest::Contains("no field for column"), std::invalid_argument);
-  CHECK_THROWS_WITH_AS(parse_episode_row<Ramp>(good + ",9"), doctest::Contains("more than 21 fields"), std::invalid_argument);
-  CHECK_THROWS_WITH_AS(parse_episode_row<Ramp>("1.5,2,0,0,0,0,,,5,0,0,0,,,,0,0,0,0,0,1"),
+  CHECK_THROWS_WITH_AS(parse_episode_row<Ramp>(good + ",9"), doctest::Contains("more than 22 fields"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(parse_episode_row<Ramp>("1.5,2,0,0,0,0,,,5,0,0,0,,,,0,0,0,0,0,0,1"),
                        doctest::Contains("column 'episode' holds '1.5'"), std::invalid_argument);
 }

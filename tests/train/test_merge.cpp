@@ -21,7 +21,8 @@ namespace {
 const std::vector<std::string> merge_columns{
     "episode",          "reward",          "reward_speed",   "reward_merge",   "penalty_collision",
     "penalty_emergency_brake", "penalty_lane_change", "loss", "average_q",    "steps",
-    "collisions",       "emergency_brakes", "lane_changes_per_km", "mean_speed", "merge_success",
+    "collisions",       "emergency_brakes", "lane_changes_per_km", "lane_change_reversals", "mean_speed",
+    "merge_success",
     "ramp_delay_s",     "throughput_vph",  "actions_keep",   "actions_left",   "actions_right",
     "actions_faster",   "actions_slower",  "commands_blocked", "epsilon",      "wall_seconds"};
 

@@ -4,6 +4,8 @@
 // A scenario's own metrics derive from TrafficMetrics.
 
 #include <array>
+#include <climits>
+#include <cmath>
 #include <cstddef>
 
 namespace grl::sumo {
@@ -18,9 +20,14 @@ struct TrafficMetrics {
   /// (it counts again only after it braked more gently in between).
   int emergency_brakes = 0;
   int av_lane_changes = 0;     ///< lane changes of AVs between two normal edges' lanes
+  /// AV lane changes back: the opposite direction of the AV's previous change, at most
+  /// reversal_window_s after it (the zig-zag a passenger feels).
+  int lane_change_reversals = 0;
   double av_distance_m = 0.0;  ///< distance the AVs drove (speed × step length)
   double speed_sum = 0.0;      ///< m/s, over (vehicle on the road, agent step) pairs
   long speed_samples = 0;
+
+  static constexpr double reversal_window_s = 5.0;
 
   /// Mean speed of every vehicle on the road over the agent steps (m/s); 0 before any sample.
   constexpr double mean_speed() const { return speed_samples > 0 ? speed_sum / static_cast<double>(speed_samples) : 0.0; }
@@ -45,11 +52,16 @@ class HardBrakeCounter {
     const double acceleration = have_speed_[s] ? (speed - speed_[s]) / step_length : 0.0;
     speed_[s] = speed;
     have_speed_[s] = true;
-    const bool now = acceleration < -threshold;
+    // A vehicle braking at exactly the threshold (SUMO's car at its normal maximum
+    // deceleration, 4.5 m/s², the default) brakes no harder than it: the speeds' rounding
+    // (Δv / step differs from 4.5 in the last bits either way) must not decide.
+    const bool now = acceleration < -threshold - tolerance;
     const bool onset = now && !braking_[s];
     braking_[s] = now;
     return onset;
   }
+  static constexpr double tolerance = 1e-6;  ///< m/s²
+
   /// The slot left the road: its state starts afresh.
   void forget(int slot) {
     braking_[static_cast<std::size_t>(slot)] = false;
@@ -60,6 +72,42 @@ class HardBrakeCounter {
   std::array<double, static_cast<std::size_t>(N)> speed_{};
   std::array<bool, static_cast<std::size_t>(N)> have_speed_{};
   std::array<bool, static_cast<std::size_t>(N)> braking_{};
+};
+
+/// Each slot's last lane change (simulation step and direction): how long ago the previous
+/// change was when the next one comes, and whether the next one goes back.
+template <int N>
+class LaneChangeHistory {
+ public:
+  struct Change {
+    int steps_since_previous;  ///< simulation steps since the slot's previous change (huge if none)
+    bool reversal;             ///< opposite to the previous change, within the reversal window
+  };
+  LaneChangeHistory() { clear(); }
+  void clear() {
+    step_.fill(never);
+    direction_.fill(0);
+  }
+  /// Slot `slot` moved from lane `from` to lane `to` in simulation step `step` of
+  /// `step_length` s.
+  Change record(int slot, int from, int to, int step, double step_length) {
+    const auto s = static_cast<std::size_t>(slot);
+    const int direction = to > from ? 1 : -1;
+    const int since = step - step_[s];
+    // Steps, not seconds, so that a change exactly reversal_window_s later counts.
+    const auto window = static_cast<int>(std::lround(TrafficMetrics::reversal_window_s / step_length));
+    const Change change{since, direction_[s] == -direction && since <= window};
+    step_[s] = step;
+    direction_[s] = direction;
+    return change;
+  }
+  /// Simulation steps from slot `slot`'s last change to step `step` (huge if it has none).
+  int steps_since(int slot, int step) const { return step - step_[static_cast<std::size_t>(slot)]; }
+
+ private:
+  static constexpr int never = INT_MIN / 2;  // far enough back that `step - never` cannot overflow
+  std::array<int, static_cast<std::size_t>(N)> step_{};
+  std::array<int, static_cast<std::size_t>(N)> direction_{};
 };
 
 /// Events of the last simulation step: steps without any are the steady state.

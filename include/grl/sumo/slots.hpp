@@ -17,7 +17,8 @@ enum class CommandStatus : std::uint8_t {
   none,     ///< no action counted: no AV, inside a junction, or SUMO steers the AVs
   kept,     ///< counted, no lane change to ask for (no lane change requested, or no lane beyond the road's edge)
   sent,     ///< the lane change went to SUMO
-  dropped   ///< the safety filter (rl_safe) held it back
+  dropped,  ///< the safety filter (rl_safe) held it back
+  held      ///< too soon after the slot's previous lane change (the ramp's min_lane_change_interval)
 };
 
 }  // namespace grl::sumo

@@ -50,6 +50,7 @@ constexpr void for_each_metric(const MergeMetrics& m, Visitor&& v) {
   v("collisions", m.collisions);
   v("emergency_brakes", m.emergency_brakes);
   v("lane_changes_per_km", m.lane_changes_per_km());
+  v("lane_change_reversals", m.lane_change_reversals);
   v("mean_speed", m.mean_speed());
   v("merge_success", m.merge_success());
   v("ramp_delay_s", m.ramp_delay_s());

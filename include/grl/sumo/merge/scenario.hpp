@@ -114,6 +114,7 @@ class MergeModel : public MergeTracker<Sizes, Backend> {
       if (!slots.av[si]) continue;
       m.av_distance_m += slots.speed[si] * config.step_length;
       m.av_lane_changes += slots.lane_changed[si] ? 1 : 0;
+      m.lane_change_reversals += slots.lane_change_reversed[si] ? 1 : 0;
     }
   }
   bool done() const { return this->all_gone(); }

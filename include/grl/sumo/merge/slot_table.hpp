@@ -44,6 +44,8 @@ struct MergeSlotTable {
   std::array<std::int8_t, size> edge_lanes{};
   /// This step: the lane changed (between two normal edges' lanes).
   std::array<bool, size> lane_changed{};
+  /// This step: the lane changed back (metrics.hpp's LaneChangeHistory: a reversal).
+  std::array<bool, size> lane_change_reversed{};
   /// This step: a ramp vehicle reached a main lane.
   std::array<bool, size> merged{};
   /// This step: the vehicle entered a collision.

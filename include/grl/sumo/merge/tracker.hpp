@@ -75,6 +75,7 @@ class MergeTracker {
     collisions_.clear();
     time_loss_.fill(0.0);
     brakes_.clear();
+    changes_.clear();
     departed_ = 0;
     events_ = StepEvents{};
     sim_step_ = 0;
@@ -87,6 +88,7 @@ class MergeTracker {
     events_ = StepEvents{};
     ++sim_step_;
     slots_.lane_changed.fill(false);
+    slots_.lane_change_reversed.fill(false);
     slots_.merged.fill(false);
     slots_.collided.fill(false);
     slots_.hard_brake.fill(false);
@@ -241,7 +243,10 @@ class MergeTracker {
     if (where.road != detail::MergeRoad::internal) {
       if (lane < 0) unknown_lane(id, lane_id);
       slots_.edge_lane[s] = static_cast<std::int8_t>(where.index);
-      if (have_lane_[s] && lane != slots_.lane[s]) slots_.lane_changed[s] = true;
+      if (have_lane_[s] && lane != slots_.lane[s]) {
+        slots_.lane_changed[s] = true;
+        slots_.lane_change_reversed[s] = changes_.record(slot, slots_.lane[s], lane, sim_step_, config.step_length).reversal;
+      }
       slots_.lane[s] = static_cast<std::int8_t>(lane);
       have_lane_[s] = true;
     }
@@ -304,6 +309,7 @@ class MergeTracker {
   int departed_ = 0;
   int sim_step_ = 0;
   HardBrakeCounter<num_nodes> brakes_;
+  LaneChangeHistory<num_nodes> changes_;
   CollisionCounter<num_nodes> collisions_;
   bool geometry_ready_ = false;
 };

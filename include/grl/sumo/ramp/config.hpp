@@ -47,6 +47,15 @@ struct RampScenarioConfig {
   /// takes its own off-ramp, subtracted when it leaves the highway elsewhere. The paper's
   /// reward has no exit term; the team reward and every logged reward leave it out.
   double agent_exit_bonus = 0.0;
+  /// Training signal only, like agent_exit_bonus: subtracted from an AV's own reward share for
+  /// each lane change it makes; no part of the team total or of any logged reward.
+  double agent_lane_change_cost = 0.0;
+  /// Training signal only, likewise: subtracted from an AV's own reward share for each onset
+  /// of its braking harder than emergency_brake_decel.
+  double agent_hard_brake_cost = 0.0;
+  /// s: an AV's lane change is held back (it keeps its lane) when it would come sooner than
+  /// this after the AV's previous change; 0: a change may follow every step (the paper).
+  double min_lane_change_interval = 0.0;
 
   /// m/s²: a vehicle braking harder than this counts as an emergency brake (a passenger car's
   /// normal maximum deceleration in SUMO; its emergency deceleration is 9 m/s²).
@@ -107,6 +116,9 @@ void for_each_field(C& c, Visitor&& v) {
   v.flag("hv_hv_edges", c.hv_hv_edges);
   v.nested("weights", c.weights);
   v.real("agent_exit_bonus", c.agent_exit_bonus, Range::non_negative());
+  v.real("agent_lane_change_cost", c.agent_lane_change_cost, Range::non_negative());
+  v.real("agent_hard_brake_cost", c.agent_hard_brake_cost, Range::non_negative());
+  v.real("min_lane_change_interval", c.min_lane_change_interval, Range{0.0, 3'600.0});  // s
   v.integer("lane_change_window", c.lane_change_window, IntRange{0, 1'000'000});
   v.real("emergency_brake_decel", c.emergency_brake_decel, Range{0.1, 100.0});  // m/s²
   v.integer("warmup_steps", c.warmup_steps, IntRange{0, 1'000'000});

@@ -49,6 +49,7 @@ constexpr void for_each_metric(const EpisodeMetrics& m, Visitor&& v) {
   v("commands_blocked", std::int64_t{m.commands_blocked});
   v("emergency_brakes", std::int64_t{m.emergency_brakes});
   v("lane_changes_per_km", m.lane_changes_per_km());
+  v("lane_change_reversals", std::int64_t{m.lane_change_reversals});
   v("mean_speed", m.mean_speed());
 }
 

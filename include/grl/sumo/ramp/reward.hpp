@@ -65,8 +65,9 @@ RewardTerms compute_reward(const SlotTable<Sizes>& slots, const RampScenarioConf
 ///   w_I R_I,i + w_AS v_i / (v_max,AV n) − w_LC P_LC,i − w_C (C_i + C_other / n),
 /// n the AVs present, C_i = 1 when AV i entered a collision, C_other the other vehicles that
 /// did (HVs, AVs that already left). Every other slot gets 0, except that an AV that left the
-/// highway in this step gets ±agent_exit_bonus (+ at its own ramp; 0 by default, and no part
-/// of the team total: a training signal the paper's reward lacks). With the team reward every AV
+/// highway in this step gets ±agent_exit_bonus (+ at its own ramp), an AV that changed lane
+/// pays agent_lane_change_cost and one that began braking hard agent_hard_brake_cost (all 0 by
+/// default, and no part of the team total: training signals the paper's reward lacks). With the team reward every AV
 /// is credited with every other AV's terms; this share is what AV i's own state and action
 /// move (the per_agent reward assignment of grl-train).
 template <class Sizes, class Scalar>
@@ -94,6 +95,8 @@ void compute_agent_rewards(const SlotTable<Sizes>& slots, const RampScenarioConf
                                        slots.x[si], config) +
         w.average_speed * slots.speed[si] / (config.av_max_speed * n) -
         w.lane_change * (slots.lane_change_penalised[si] ? 1.0 : 0.0) -
+        config.agent_lane_change_cost * (slots.lane_changed[si] ? 1.0 : 0.0) -
+        config.agent_hard_brake_cost * (slots.hard_brake[si] ? 1.0 : 0.0) -
         w.collision * ((slots.collided[si] ? 1.0 : 0.0) + shared_collisions / n);
     out(i) = static_cast<Scalar>(r);
   }

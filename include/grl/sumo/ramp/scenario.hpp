@@ -51,7 +51,8 @@ constexpr auto ramp_feature_names() {
 /// collisions) plus the lane-change commands, the tensors and the reward.
 ///
 /// Actions per AV slot: 0 = left (lane + 1), 1 = straight, 2 = right; clamped to the edge's
-/// lanes, ignored inside junctions, ignored entirely by the rule-based modes.
+/// lanes, ignored inside junctions, ignored entirely by the rule-based modes; a change that
+/// would come within min_lane_change_interval of the AV's previous one is held back.
 template <class Sizes, SumoBackend Backend>
 class RampModel : public VehicleTracker<Sizes, Backend> {
   using tracker = VehicleTracker<Sizes, Backend>;
@@ -86,6 +87,11 @@ class RampModel : public VehicleTracker<Sizes, Backend> {
         const int target = std::clamp(lane + (a == 0 ? 1 : 0) - (a == 2 ? 1 : 0), 0, num_lanes - 1);
         if (target == lane) {
           slots.command[s] = CommandStatus::kept;
+          continue;
+        }
+        // The change would come in the next step, steps_since + 1 after the previous one.
+        if ((this->steps_since_lane_change(slot) + 1) * config.step_length < config.min_lane_change_interval) {
+          slots.command[s] = CommandStatus::held;
           continue;
         }
         const std::string& id = this->vehicle_id(slot);
@@ -125,6 +131,7 @@ class RampModel : public VehicleTracker<Sizes, Backend> {
       ++m.av_speed_samples;
       m.av_distance_m += slots.speed[si] * config.step_length;
       m.av_lane_changes += slots.lane_changed[si] ? 1 : 0;
+      m.lane_change_reversals += slots.lane_change_reversed[si] ? 1 : 0;
     }
   }
   bool done() const { return this->all_avs_gone(); }

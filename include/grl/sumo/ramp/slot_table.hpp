@@ -27,8 +27,12 @@ struct SlotTable {
   std::array<std::int8_t, size> segment{};
   /// This step: the lane changed (between two normal edges' lanes).
   std::array<bool, size> lane_changed{};
+  /// This step: the lane changed back (metrics.hpp's LaneChangeHistory: a reversal).
+  std::array<bool, size> lane_change_reversed{};
   /// This step: the lane changed within the penalty window of the previous change.
   std::array<bool, size> lane_change_penalised{};
+  /// This step: the vehicle began braking harder than emergency_brake_decel (an emergency brake).
+  std::array<bool, size> hard_brake{};
   /// This step: the vehicle entered a collision (P_C counts these).
   std::array<bool, size> collided{};
   /// This step: +1 the AV took its own off-ramp, -1 it left the highway anywhere else, 0 neither.

@@ -14,7 +14,6 @@
 #include <grl/sumo/ramp/slot_table.hpp>
 
 #include <array>
-#include <climits>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -83,7 +82,7 @@ class VehicleTracker {
     brakes_.clear();
     route_exit_.fill(false);
     collisions_.clear();
-    last_change_.fill(INT_MIN / 2);
+    changes_.clear();
     hv_count_ = av_count_ = 0;
     events_ = StepEvents{};
     sim_step_ = 0;
@@ -96,6 +95,8 @@ class VehicleTracker {
     ++sim_step_;
     slots_.lane_change_penalised.fill(false);
     slots_.lane_changed.fill(false);
+    slots_.lane_change_reversed.fill(false);
+    slots_.hard_brake.fill(false);
     slots_.collided.fill(false);
     slots_.exit_event.fill(0);
     // Arrivals first: an arrived vehicle can no longer be queried. The *Number getters avoid
@@ -138,6 +139,8 @@ class VehicleTracker {
   const std::string& vehicle_id(int slot) const { return ids_.at(static_cast<std::size_t>(slot)); }
   /// Simulation steps observed since clear().
   int simulation_step() const { return sim_step_; }
+  /// Simulation steps since slot `slot`'s last lane change (huge if it made none).
+  int steps_since_lane_change(int slot) const { return changes_.steps_since(slot, sim_step_); }
   double highway_edge_offset(int k) const { return hw_offset_.at(static_cast<std::size_t>(k)); }
   double junction_offset(int j) const { return junction_offset_.at(static_cast<std::size_t>(j)); }
   double road_length() const { return road_length_; }
@@ -206,9 +209,10 @@ class VehicleTracker {
       slots_.x[s] = hw_offset_[k] + Backend::Vehicle::getLanePosition(id);
       slots_.segment[s] = static_cast<std::int8_t>(r.index);
       if (have_lane_[s] && lane != slots_.lane[s]) {
-        slots_.lane_change_penalised[s] = sim_step_ - last_change_[s] < config.lane_change_window;
+        const auto change = changes_.record(slot, slots_.lane[s], lane, sim_step_, config.step_length);
+        slots_.lane_change_penalised[s] = change.steps_since_previous < config.lane_change_window;
         slots_.lane_changed[s] = true;
-        last_change_[s] = sim_step_;
+        slots_.lane_change_reversed[s] = change.reversal;
       }
       slots_.lane[s] = static_cast<std::int8_t>(lane);
       have_lane_[s] = true;
@@ -217,7 +221,10 @@ class VehicleTracker {
       slots_.segment[s] = -1;
     }
     slots_.speed[s] = Backend::Vehicle::getSpeed(id);
-    if (brakes_.record(slot, slots_.speed[s], config.step_length, config.emergency_brake_decel)) ++metrics.emergency_brakes;
+    if (brakes_.record(slot, slots_.speed[s], config.step_length, config.emergency_brake_decel)) {
+      slots_.hard_brake[s] = true;
+      ++metrics.emergency_brakes;
+    }
   }
 
   /// The reference's router: an AV in lane 0 of the edge before its ramp is sent to the ramp;
@@ -247,7 +254,6 @@ class VehicleTracker {
   slot_table_type slots_{};
   std::array<bool, num_nodes> have_lane_{};
   std::array<bool, num_nodes> route_exit_{};
-  std::array<int, num_nodes> last_change_{};
   std::array<std::vector<std::string>, Sizes::num_ramps> exit_routes_{};
   std::array<std::vector<std::string>, num_highway_edges> through_routes_{};
   std::array<double, num_highway_edges> hw_offset_{};
@@ -258,6 +264,7 @@ class VehicleTracker {
   int av_count_ = 0;
   int sim_step_ = 0;
   HardBrakeCounter<num_nodes> brakes_;
+  LaneChangeHistory<num_nodes> changes_;
   CollisionCounter<num_nodes> collisions_;
   bool geometry_ready_ = false;
 };
