@@ -60,6 +60,8 @@ ABLATIONS = {
     "self_loops": ("architecture=self_loops",),
     "gat": ("graph_layer=gat",),
     "knn_mlp": ("graph_layer=knn_mlp",),
+    "sage": ("graph_layer=sage",),
+    "per": ("replay=prioritized",),
 }
 
 # Variants grl-train runs in some scenarios only (its network list's OnlyScenarios): the
@@ -92,7 +94,8 @@ _AGENT_LABELS = {"dqn": "DQN", "double_dqn": "Double DQN", "dueling_dqn": "Dueli
 _BASELINE_LABELS = {"always_right": "Always right", "random": "Random",
                     "rule": "Rule-based", "rule_reference": "Rule-based (reference router)",
                     "passive": "Passive (no-op)"}
-_VARIANT_LABELS = {"self_loops": "self-loops only", "gat": "graph attention", "knn_mlp": "k-nearest MLP"}
+_VARIANT_LABELS = {"self_loops": "self-loops only", "gat": "graph attention", "knn_mlp": "k-nearest MLP",
+                   "sage": "GraphSAGE", "per": "prioritized replay"}
 
 # Agents keep matplotlib's tab10 hues of earlier reports; an ablation takes the light tab20
 # partner of its agent's hue, so "same agent, ablated" reads at a glance.
@@ -212,8 +215,9 @@ def label(entry):
 
 # The network variants keep one hue whatever the agent (the merge study compares them on one
 # agent); the graph-blind ablation the light partner of its agent's.
-_VARIANT_COLOURS = {"gat": "tab:purple", "knn_mlp": "tab:olive"}
-_VARIANT_LINESTYLES = {"self_loops": "-.", "gat": ":", "knn_mlp": (0, (5, 1, 1, 1, 1, 1))}
+_VARIANT_COLOURS = {"gat": "tab:purple", "knn_mlp": "tab:olive", "sage": "goldenrod", "per": "teal"}
+_VARIANT_LINESTYLES = {"self_loops": "-.", "gat": ":", "knn_mlp": (0, (5, 1, 1, 1, 1, 1)), "sage": (0, (3, 1)),
+                       "per": (0, (1, 2))}
 
 
 def colour(entry):
@@ -226,9 +230,9 @@ def colour(entry):
 
 
 def linestyle(entry):
-    """Variants are dash-dotted (self-loops), dotted (attention) or dash-dot-dotted (k-nearest)
-    so they stay apart from their agent even where colours blur (the report draws the
-    reference logs dashed)."""
+    """Variants are dash-dotted (self-loops), dotted (attention), dash-dot-dotted (k-nearest),
+    short-dashed (GraphSAGE) or sparsely dotted (prioritized replay) so they stay apart from
+    their agent even where colours blur (the report draws the reference logs dashed)."""
     variant = parse(entry)[1]
     return _VARIANT_LINESTYLES[variant] if variant else "-"
 

@@ -1,6 +1,6 @@
-# scripts/report on synthetic sweeps (the ramp's, the merge's, both) and scripts/plot-episode on
-# synthetic episodes; they need /usr/bin/python3 with matplotlib and numpy (report's bootstrap
-# intervals).
+# scripts/report on synthetic sweeps (the ramp's, the merge's, both), scripts/plot-episode on
+# synthetic episodes and scripts/plot-tradeoff on a synthetic --grid sweep; they need
+# /usr/bin/python3 with matplotlib and numpy (report's bootstrap intervals).
 execute_process(COMMAND /usr/bin/python3 -c "import matplotlib, numpy"
   RESULT_VARIABLE _grl_no_matplotlib OUTPUT_QUIET ERROR_QUIET)
 if(_grl_no_matplotlib EQUAL 0)
@@ -29,8 +29,12 @@ if(_grl_no_matplotlib EQUAL 0)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_merge_episode.py
             ${PROJECT_SOURCE_DIR}/scripts/plot-episode)
   set_tests_properties(report:plot_merge_episode PROPERTIES LABELS report)
+  add_test(NAME report:plot_tradeoff
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_tradeoff.py
+            ${PROJECT_SOURCE_DIR}/scripts/plot-tradeoff)
+  set_tests_properties(report:plot_tradeoff PROPERTIES LABELS report)
 else()
-  grl_missing("report:synthetic_sweep, report:warnings, report:grid_sweep, report:merge_sweep, report:plot_episode and report:plot_merge_episode are not registered: /usr/bin/python3 lacks matplotlib or numpy (Debian packages python3-matplotlib, python3-numpy)")
+  grl_missing("report:synthetic_sweep, report:warnings, report:grid_sweep, report:merge_sweep, report:plot_episode, report:plot_merge_episode and report:plot_tradeoff are not registered: /usr/bin/python3 lacks matplotlib or numpy (Debian packages python3-matplotlib, python3-numpy)")
 endif()
 
 # scripts/sweep --scenario, slurm-sweep.sh's SCENARIO= and grid.py --scenario with a stand-in
