@@ -163,6 +163,7 @@ inline TrainConfig preset_config(std::string_view preset, Algo algo, std::size_t
     scenario_config<typename S::config_type>(c) = S::options::preset(preset);
     c.test_seeds = S::options::test_seeds(preset);
     if (!c.test_seeds.empty()) c.test_episodes = static_cast<std::int64_t>(c.test_seeds.size());
+    if (preset == "tuned") c.test_mode = S::options::tuned_test_mode;
   });
   const bool per_agent = visit_entry<Scenarios>(
       scenario, []<class S>(std::type_identity<S>) { return S::options::tuned_learns_per_agent; });

@@ -34,8 +34,17 @@ namespace grl::train {
 ///  preset(p)   its configuration under preset p (one of presets)
 ///  test_seeds(p)  preset p's fixed test seeds (empty: derived from the run's seed)
 ///  tuned_learns_per_agent  whether the tuned preset takes the per-AV learning set-up
+///  tuned_test_mode  the tuned preset's test protocol
 template <class Config>
 struct ScenarioOptions;
+
+/// The tuned presets' test episodes: 20 SUMO seeds, the same traffic for every run of a
+/// scenario and none a training episode's (validate_test_seeds checks it).
+inline std::vector<std::uint64_t> tuned_test_seeds() {
+  std::vector<std::uint64_t> seeds;
+  for (std::uint64_t s = 10'001; s <= 10'020; ++s) seeds.push_back(s);
+  return seeds;
+}
 
 template <>
 struct ScenarioOptions<sumo::RampScenarioConfig> {
@@ -45,15 +54,26 @@ struct ScenarioOptions<sumo::RampScenarioConfig> {
   static sumo::RampScenarioConfig preset(std::string_view p) {
     if (p == "reference_code") return sumo::reference_code_preset();
     sumo::RampScenarioConfig c = sumo::paper_preset();
-    // tuned: the paper's scenario with an exit bonus in each AV's own reward share.
-    if (p == "tuned") c.agent_exit_bonus = 30.0;
+    // tuned: the paper's scenario with training-only terms in each AV's own reward share: an
+    // exit bonus, and costs per lane change and per hard brake of its own that make
+    // zig-zagging and cutting in costly (docs/experiments.md §11).
+    if (p == "tuned") {
+      c.agent_exit_bonus = 30.0;
+      c.agent_lane_change_cost = 2.0;
+      c.agent_hard_brake_cost = 5.0;
+    }
     return c;
   }
-  /// Every ramp preset tests on seeds derived from the run's (its published tables).
-  static std::vector<std::uint64_t> test_seeds(std::string_view) { return {}; }
+  /// paper and reference_code test on seeds derived from the run's (their published tables).
+  static std::vector<std::uint64_t> test_seeds(std::string_view p) {
+    return p == "tuned" ? tuned_test_seeds() : std::vector<std::uint64_t>{};
+  }
   /// tuned learns per AV (its own reward share, γ 0.99, hard target copies, per-AV ε, lr 1e-3:
   /// docs/experiments.md §4).
   static constexpr bool tuned_learns_per_agent = true;
+  /// tuned is judged under SUMO's safe-gap execution: rl_safe drops the requests SUMO would
+  /// carry out safely and caps every lateral policy's exits (docs/experiments.md §3).
+  static constexpr sumo::ControlMode tuned_test_mode = sumo::ControlMode::rl;
 };
 
 template <>
@@ -67,17 +87,15 @@ struct ScenarioOptions<sumo::MergeScenarioConfig> {
     if (p == "tuned") c.av_lane_change_mode = 513;
     return c;
   }
-  /// tuned: the study's 20 test episodes, the same traffic for every run and none a training
-  /// episode's (validate_test_seeds checks it); paper: seeds derived from the run's.
+  /// paper: seeds derived from the run's.
   static std::vector<std::uint64_t> test_seeds(std::string_view p) {
-    std::vector<std::uint64_t> seeds;
-    if (p == "tuned")
-      for (std::uint64_t s = 10'001; s <= 10'020; ++s) seeds.push_back(s);
-    return seeds;
+    return p == "tuned" ? tuned_test_seeds() : std::vector<std::uint64_t>{};
   }
   /// tuned keeps the paper's learning set-up (the team reward): per-AV learning jammed the
   /// road on the development seeds (docs/experiments.md §10).
   static constexpr bool tuned_learns_per_agent = false;
+  /// The study's protocol so far (docs/experiments.md §10).
+  static constexpr sumo::ControlMode tuned_test_mode = sumo::ControlMode::rl_safe;
 };
 
 template <FixedString Name, class Scenario, template <class Sizes, class Backend> class Environment>

@@ -259,7 +259,7 @@ TEST_CASE("replay and n-step keys: uniform one-step by default, read back exactl
   check_rejected(R"({"priority_epsilon": 0})", "priority_epsilon", "expected a number in (0, 1]");
 }
 
-TEST_CASE("tuned preset: the paper's scenario and test protocol, the learning set-up of the experiments") {
+TEST_CASE("tuned preset: the paper's scenario, its own test protocol, the learning set-up of the experiments") {
   ConfigOverrides f;
   f.preset = "tuned";
   const TrainConfig t = make_config(nullptr, f, "w", limits);
@@ -267,24 +267,39 @@ TEST_CASE("tuned preset: the paper's scenario and test protocol, the learning se
   CHECK(t.preset == "tuned");
   CHECK(t.reward_assignment == RewardAssignment::per_agent);
   CHECK(ramp(t).agent_exit_bonus == 30.0);
+  CHECK(ramp(t).agent_lane_change_cost == 2.0);
+  CHECK(ramp(t).agent_hard_brake_cost == 5.0);
   CHECK(t.agent.gamma == 0.99);
   CHECK(t.agent.target_update_tau == 1.0);
   CHECK(t.agent.exploration == grl::ExplorationMode::per_agent);
   CHECK(t.agent.learning_rate == 1e-3);
-  CHECK(t.test_mode == grl::sumo::ControlMode::rl_safe);
-  // Everything else is the paper's: the scenario apart from the (training-only) exit bonus,
-  // the schedule, the replay, the episode counts.
+  // Tested under SUMO's safe-gap execution on the 20 fixed test seeds.
+  CHECK(t.test_mode == grl::sumo::ControlMode::rl);
+  CHECK(paper.test_mode == grl::sumo::ControlMode::rl_safe);
+  REQUIRE(t.test_seeds.size() == 20);
+  CHECK(t.test_seeds.front() == 10'001);
+  CHECK(t.test_seeds.back() == 10'020);
+  CHECK(t.test_episodes == 20);
+  CHECK(paper.test_seeds.empty());
+  // Everything else is the paper's: the scenario apart from the training-only terms, the
+  // schedule, the replay, the training episodes.
   ordered_json jt = to_json(t), jp = to_json(paper);
-  for (const char* k : {"preset", "reward_assignment", "gamma", "target_update_tau", "exploration", "learning_rate"}) {
+  for (const char* k : {"preset", "reward_assignment", "gamma", "target_update_tau", "exploration", "learning_rate",
+                        "test_mode", "test_seeds", "test_episodes"}) {
     jt.erase(k);
     jp.erase(k);
   }
-  jt["scenario"].erase("agent_exit_bonus");
-  jp["scenario"].erase("agent_exit_bonus");
+  for (const char* k : {"agent_exit_bonus", "agent_lane_change_cost", "agent_hard_brake_cost"}) {
+    jt["scenario"].erase(k);
+    jp["scenario"].erase(k);
+  }
   CHECK(jt.dump() == jp.dump());
 }
 
 TEST_CASE("test_seeds: empty for the paper presets, the merge's tuned preset's 20 fixed seeds, checked") {
+  ConfigOverrides reference;
+  reference.preset = "reference_code";
+  CHECK(make_config(nullptr, reference, "w", limits).test_seeds.empty());
   CHECK(make_config(nullptr, {}, "w", limits).test_seeds.empty());
   ConfigOverrides merge_tuned;
   merge_tuned.scenario = "merge";
@@ -294,6 +309,7 @@ TEST_CASE("test_seeds: empty for the paper presets, the merge's tuned preset's 2
   CHECK(t.test_seeds.front() == 10'001);
   CHECK(t.test_seeds.back() == 10'020);
   CHECK(t.test_episodes == 20);
+  CHECK(t.test_mode == grl::sumo::ControlMode::rl_safe);
   // The merge's tuned: the paper's learning set-up (team reward), AVs on lane-change mode 513.
   CHECK(t.reward_assignment == RewardAssignment::team);
   CHECK(t.agent.gamma == make_config(nullptr, {}, "w", limits).agent.gamma);
