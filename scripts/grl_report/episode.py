@@ -13,6 +13,15 @@ BIN_METRES = 25.0
 REVERSAL_WINDOW_S = 5.0
 # FCD times are printed decimals: 8.30 - 3.30 is a hair above 5.0 and must still count.
 TIME_TOLERANCE_S = 1e-6
+# grl-train's emergency_brake_decel (m/s²): a passenger car's normal maximum deceleration in
+# SUMO. Braking harder than it is an emergency brake; braking at exactly it is not.
+EMERGENCY_BRAKE_DECEL = 4.5
+# fcd.xml prints speeds with 2 decimals, each within 0.005 m/s of the true one, so a speed's
+# change over a step of dt s is known to ±FCD_SPEED_RESOLUTION / dt m/s²: a car braking at
+# exactly the threshold shows up to that much harder, and only braking beyond it is known to
+# be harder. BRAKE_TOLERANCE absorbs the float error of the division.
+FCD_SPEED_RESOLUTION = 0.01
+BRAKE_TOLERANCE = 1e-6
 
 
 def reversals(changes):
@@ -43,6 +52,39 @@ class EpisodeClock:
         return {"episode": self.name, "scenario": self.scenario, "timesteps": len(self.times),
                 "time": [self.times[0], self.times[-1]] if self.times else None,
                 "lanes": self.num_lanes}
+
+    def measures(self, on_road, is_av, av_lane_changes, brake_threshold=EMERGENCY_BRAKE_DECEL):
+        """The field's per-episode measures (grl-train's test.csv columns of the same names),
+        from the FCD samples whose lane id satisfies `on_road`: mean_speed (m/s, over every
+        (vehicle, timestep) sample), av_km (the AVs', classes satisfying `is_av`: speed × step),
+        lane_changes_per_km (`av_lane_changes` / av_km, 0 without distance) and
+        emergency_brakes (onsets, by any vehicle, of a speed drop over the step harder than
+        brake_threshold beyond the FCD's rounding)."""
+        limit = -(brake_threshold + FCD_SPEED_RESOLUTION / self.dt + BRAKE_TOLERANCE)
+        speed_sum, samples, av_m, brakes = 0.0, 0, 0.0, 0
+        for v in self.vehicles.values():
+            av = is_av(v["class"])
+            previous, braking = None, False
+            for time, lane_id, _, _, speed in v["samples"]:
+                if not on_road(lane_id):
+                    continue
+                speed_sum += speed
+                samples += 1
+                if av:
+                    av_m += speed * self.dt
+                # The first sample has no acceleration (grl-train's is 0 then); a repeated
+                # time has none either and leaves the state as it was.
+                if previous is not None and time > previous[0]:
+                    now = (speed - previous[1]) / (time - previous[0]) < limit
+                    if now and not braking:
+                        brakes += 1
+                    braking = now
+                previous = (time, speed)
+        av_km = av_m / 1000.0
+        return {"mean_speed": round(speed_sum / samples, 6) if samples else 0.0,
+                "av_km": round(av_km, 6),
+                "lane_changes_per_km": round(av_lane_changes / av_km, 6) if av_km > 0 else 0.0,
+                "emergency_brakes": brakes}
 
     def track_point(self, vid, time):
         """(position, lane) of `vid`'s track sample nearest `time`; (None, None) without one."""
@@ -180,10 +222,11 @@ class Episode(EpisodeClock):
                 out[r] = (min(starts), min(starts))
         return out
 
-    def summary(self):
+    def summary(self, brake_threshold=EMERGENCY_BRAKE_DECEL):
         classes = [v["class"] for v in self.vehicles.values()]
         avs = [c for c in classes if isinstance(c, tuple)]
         changes = [(v["class"], c) for v in self.vehicles.values() for c in v["changes"]]
+        av_changes = sum(1 for cls, _ in changes if isinstance(cls, tuple))
         exits = {"av": dict.fromkeys(("own_ramp", "wrong_ramp", "road_end", "vanished", "on_road_at_end"), 0),
                  "hv": dict.fromkeys(("road_end", "ramp", "vanished", "on_road_at_end"), 0)}
         for v in self.vehicles.values():
@@ -193,8 +236,7 @@ class Episode(EpisodeClock):
             "vehicles": {"total": len(classes), "hv": classes.count("hv"), "av": len(avs),
                          "av_ramp_0": avs.count(("av", 0)), "av_ramp_1": avs.count(("av", 1)),
                          "other": classes.count("other")},
-            "lane_changes": {"total": len(changes),
-                             "av": sum(1 for cls, _ in changes if isinstance(cls, tuple)),
+            "lane_changes": {"total": len(changes), "av": av_changes,
                              "hv": sum(1 for cls, _ in changes if not isinstance(cls, tuple)),
                              "left": sum(1 for _, c in changes if c["to"] > c["from"]),
                              "right": sum(1 for _, c in changes if c["to"] < c["from"]),
@@ -204,6 +246,9 @@ class Episode(EpisodeClock):
             "collisions": len(self.collisions) if self.collisions_file else None,
             "vehicle_ends": {vid: v["end"] for vid, v in sorted(self.vehicles.items())},
             "ramp_junctions": {f"off_ramp_{r}": [round(a, 3), round(b, 3)] for r, (a, b) in self.ramp_junctions().items()},
+            # The highway: its edges and junctions, not the off-ramps.
+            "measures": self.measures(lambda lane: classify_lane(lane)[0] in ("highway", "junction"),
+                                      lambda cls: isinstance(cls, tuple), av_changes, brake_threshold),
         }
 
 

@@ -3,7 +3,7 @@ across the road's edges, lane changes, merges, stops on the acceleration lane an
 
 import statistics
 
-from .episode import EpisodeClock, reversals
+from .episode import EMERGENCY_BRAKE_DECEL, EpisodeClock, reversals
 from .episode_input import MERGE_LANE, SCENARIO_ACTIONS, InputError
 
 STOPPED_MPS = 0.1  # grl-train's merge failure: a ramp vehicle slower than this before merging
@@ -127,9 +127,10 @@ class MergeEpisode(EpisodeClock):
         position, lane = self.track_point(collider, time)  # SUMO's lane is one edge's index
         return {"time": time, "collider": collider, "victim": victim, "lane": lane, "position": position}
 
-    def summary(self):
+    def summary(self, brake_threshold=EMERGENCY_BRAKE_DECEL):
         classes = [v["class"] for v in self.vehicles.values()]
         changes = [(v["class"], c) for v in self.vehicles.values() for c in v["changes"]]
+        av_changes = sum(1 for cls, _ in changes if cls and cls[1] == "av")
         ramp = [v for v in self.vehicles.values() if v["class"] and v["class"][0] == "ramp"]
         merged = [v for v in ramp if v["merge"]]
         stops = [v["stop"]["on"] for v in self.vehicles.values() if v["stop"]]
@@ -144,8 +145,7 @@ class MergeEpisode(EpisodeClock):
                          "av": sum(1 for c in classes if c and c[1] == "av"),
                          **{f"{o}_{k}": classes.count((o, k)) for o in ORIGINS for k in KINDS},
                          "other": classes.count(None)},
-            "lane_changes": {"total": len(changes),
-                             "av": sum(1 for cls, _ in changes if cls and cls[1] == "av"),
+            "lane_changes": {"total": len(changes), "av": av_changes,
                              "hv": sum(1 for cls, _ in changes if not (cls and cls[1] == "av")),
                              "left": sum(1 for _, c in changes if c["to"] > c["from"]),
                              "right": sum(1 for _, c in changes if c["to"] < c["from"]),
@@ -161,4 +161,7 @@ class MergeEpisode(EpisodeClock):
             "ends": ends,
             "collisions": len(self.collisions) if self.collisions_file else None,
             "vehicle_ends": {vid: v["end"] for vid, v in sorted(self.vehicles.items())},
+            # The road: in, acc, out, ramp and the junctions, as the tracks have it.
+            "measures": self.measures(lambda lane: merge_lane(lane)[0] is not None,
+                                      lambda cls: bool(cls) and cls[1] == "av", av_changes, brake_threshold),
         }

@@ -15,8 +15,13 @@ folder layout (episode-<k>/, --episode, --out), SUMO's collision output (a colli
 two steps is one), the errors (exit 2, naming the file and line) and an --out that cannot be
 written (exit 1, one line naming it). A second synthetic episode of 0.1 s steps has lane
 changes that go back or not (3 s, 6 s, exactly 5.0 s after the previous change, two the same
-way, an HV's): its av_reversals are known from the construction. Everything happens in a
-fresh directory under WORK_DIR (default TMPDIR), removed at the end.
+way, an HV's): its av_reversals are known from the construction. Two more give the summary's
+measures: one of constant speeds (an AV's last sample on a ramp, slower: not counted; an HV in
+a junction: counted) with a known mean speed, AV distance and lane changes per km, one of
+0.1 s steps braking at exactly 4.5 m/s² (also as 2-decimal speeds show it), at 6 m/s² twice
+with gentler braking between, and an HV at exactly 7 m/s², under --brake-threshold 4.5 and 7;
+a threshold not above 0 exits 2. Everything happens in a fresh directory under WORK_DIR
+(default TMPDIR), removed at the end.
 """
 
 import csv
@@ -153,6 +158,16 @@ def check_summary(ep, name, folder):
     # The junctions from the FCD alone: the furthest sample on highway_r (10 m steps: 180, 380)
     # to the start of highway_(r+1), with SUMO's x shift removed.
     assert ep["ramp_junctions"] == {"off_ramp_0": [180.0, 220.0], "off_ramp_1": [380.0, 420.0]}, ep
+    # Everyone at 10 m/s; the AVs' samples on the highway and its junctions at 10 m a step:
+    # av_0.0 and av_1.0 22 each (0 to 210 m), av_1.1 42 (to 410 m), av_0.1 51 (to 500 m).
+    check_measures(ep["measures"], {"mean_speed": 10.0, "av_km": 1.37, "lane_changes_per_km": 1 / 1.37,
+                                    "emergency_brakes": 0})
+
+
+def check_measures(got, want):
+    """The summary's measures, the floats to its 6 decimals."""
+    assert got.keys() == want.keys() and all(abs(got[k] - want[k]) <= 1e-6 for k in want), (got, want)
+    assert isinstance(got["emergency_brakes"], int), got
 
 
 def check_episode_folder(script, tmp):
@@ -328,6 +343,95 @@ def check_reversals(script, tmp):
     assert ep["lane_changes"] == REVERSAL_COUNTS, ep["lane_changes"]
 
 
+def write_fcd(folder, steps):
+    """An fcd.xml of `steps`: [(time, [(id, vType, lane, pos, speed[, start])])], x = start (of
+    the lane along the road, default 0) + pos + X_SHIFT."""
+    os.makedirs(folder)
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>', "<fcd-export>"]
+    for t, vehicles in steps:
+        lines.append(f'    <timestep time="{t:.2f}">')
+        for vid, vtype, lane, pos, speed, *start in vehicles:
+            x = sum(start) + pos + X_SHIFT
+            lines.append(f'        <vehicle id="{vid}" x="{x:.2f}" type="{vtype}" '
+                         f'speed="{speed:.2f}" pos="{pos:.2f}" lane="{lane}"/>')
+        lines.append("    </timestep>")
+    lines.append("</fcd-export>")
+    with open(os.path.join(folder, "fcd.xml"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def measure_step(t):
+    """The vehicles of the measures' episode at second t (0..10, 1 s steps)."""
+    out = [("av_0.0", "av_0", f"highway_0_{0 if t < 3 else 1 if t < 6 else 2}", 20.0 * t, 20.0)]
+    if t < 10:
+        out.append(("av_1.0", "av_1", f"highway_0_{0 if t < 5 else 1}", 38.0 * t, 38.0))
+    else:  # onto the ramp, much slower: neither its speed nor its drop counts
+        out.append(("av_1.0", "av_1", "off_ramp_0_0", 5.0, 5.0, 342.0))
+    if t < 8:
+        out.append(("hv.0", "hv", "highway_0_1", 300.0 + 10.0 * t, 10.0))
+    elif t == 8:  # inside a junction: counts
+        out.append(("hv.0", "hv", ":highway_1_1_1", 0.0, 10.0, 380.0))
+    else:
+        out.append(("hv.0", "hv", f"highway_1_{1 if t == 9 else 0}", 10.0 * (t - 9), 10.0, 390.0))
+    return out
+
+
+# On the highway: av_0.0 11 samples at 20 m/s (220 m, 2 changes), av_1.0 10 at 38 m/s (380 m,
+# 1 change), hv.0 11 at 10 m/s (1 change, an HV's): 710 m/s over 32 samples, 3 AV changes in
+# 0.6 km.
+MEASURES = {"mean_speed": 710.0 / 32, "av_km": 0.6, "lane_changes_per_km": 5.0, "emergency_brakes": 0}
+
+# Hard braking at 0.1 s steps: per profile the vehicle's class and its speed drops (1/100 m/s a
+# step) from step BRAKE_START on, 20 m/s before, the speed held after.
+BRAKE_STEP, BRAKE_STEPS, BRAKE_START = 0.1, 30, 5
+BRAKE_PROFILES = {
+    "exact": ("av", [45] * 10),        # exactly 4.5 m/s²: none
+    "rounded": ("av", [46, 44] * 5),   # 4.5 m/s² as 2-decimal speeds show it (4.6, 4.4, ...): none
+    "twice": ("av", [60] * 3 + [20] + [60] * 3),  # 6, 6, 6, then 2, then 6 again: two onsets
+    "hv": ("hv", [70] * 3),            # an HV at exactly 7 m/s²: one onset at 4.5, none at 7
+}
+BRAKES = {4.5: 3, 7.0: 0}  # --brake-threshold: emergency_brakes
+
+
+def brake_track(drops):
+    """[(pos, speed)] per step of a vehicle braking by `drops`."""
+    speed, pos, out = 2000, 0.0, []
+    for step in range(BRAKE_STEPS + 1):
+        if BRAKE_START <= step < BRAKE_START + len(drops):
+            speed -= drops[step - BRAKE_START]
+        out.append((pos, speed / 100))
+        pos += speed / 100 * BRAKE_STEP
+    return out
+
+
+def brake_steps(ids, lane):
+    """write_fcd's steps of the BRAKE_PROFILES, vehicle ids[profile], lane(k) of the k-th."""
+    tracks = {name: brake_track(drops) for name, (_, drops) in BRAKE_PROFILES.items()}
+    return [(step * BRAKE_STEP, [(ids[name], BRAKE_PROFILES[name][0], lane(k), *tracks[name][step])
+                                 for k, name in enumerate(BRAKE_PROFILES)])
+            for step in range(BRAKE_STEPS + 1)]
+
+
+def check_measures_episodes(script, tmp):
+    folder = os.path.join(tmp, "measures")
+    write_fcd(folder, [(float(t), measure_step(t)) for t in range(11)])
+    r = run(script, folder, "--summary")
+    assert r.returncode == 0, r
+    [ep] = json.loads(r.stdout)["episodes"]
+    assert ep["lane_changes"]["av"] == 3 and ep["lane_changes"]["hv"] == 1, ep["lane_changes"]
+    check_measures(ep["measures"], MEASURES)
+    folder = os.path.join(tmp, "brakes")
+    ids = {"exact": "av_0.0", "rounded": "av_0.1", "twice": "av_1.0", "hv": "hv.0"}
+    write_fcd(folder, brake_steps(ids, lambda k: f"highway_0_{k}"))
+    for threshold, brakes in BRAKES.items():
+        r = run(script, folder, "--summary", "--brake-threshold", str(threshold))
+        assert r.returncode == 0, r
+        [ep] = json.loads(r.stdout)["episodes"]
+        assert ep["measures"]["emergency_brakes"] == brakes, (threshold, ep["measures"])
+    for bad in ("0", "-1", "nan", "inf"):
+        expect_error(script, f"--brake-threshold {bad}: must be a positive number", folder, "--brake-threshold", bad)
+
+
 def check_unwritable_out(script, tmp):
     """An --out that cannot be made or written: one line naming it, exit 1, no traceback."""
     folder = os.path.join(tmp, "writable-episode")
@@ -340,4 +444,5 @@ def check_unwritable_out(script, tmp):
 
 if __name__ == "__main__":
     run_checks("plot-episode-", [check_episode_folder, check_run_folder, check_reversals,
-                                 check_errors, check_unwritable_out], "plot-episode test: ok")
+                                 check_measures_episodes, check_errors, check_unwritable_out],
+               "plot-episode test: ok")

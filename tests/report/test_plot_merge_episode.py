@@ -14,12 +14,17 @@ merge's five actions, one dropped and one after its vehicle left. The --summary'
 lanes, acceleration lane and action bins are compared with the ones known from the
 construction, and the three PNGs are checked. A second synthetic episode has AV lane changes
 that go back or not (3 s, 6 s, exactly 5 s after the previous change; a merge followed by a
-change the same way, a merge undone and redone; an HV's): its av_reversals are known. The real episode is SUMO's (the on-ramp recipe:
-in 200 m, acc 100 m, out 300 m, a ramp of about 130 m, explicit connections; 16 vehicles of
-the four flows in light traffic, 0.5 s steps): its vehicle counts are the flows', every ramp
-vehicle merges, and the acceleration lane is where net.xml's lane shapes put it. An fcd.xml
-with lanes of neither scenario exits 2 naming it. Everything happens in a fresh directory
-under WORK_DIR (default TMPDIR), removed at the end.
+change the same way, a merge undone and redone; an HV's): its av_reversals are known. The
+first one's measures are known too (its stop is an emergency brake), and two more episodes
+give them: one of constant speeds (through a junction, a merge among the AV lane changes, an
+HV's change not) with a known mean speed, AV distance and lane changes per km, and the ramp
+test's braking profiles (exactly 4.5 m/s², 6 m/s² twice, an HV at exactly 7 m/s²) under
+--brake-threshold 4.5 and 7. The real episode is SUMO's (the on-ramp recipe: in 200 m, acc
+100 m, out 300 m, a ramp of about 130 m, explicit connections; 16 vehicles of the four flows
+in light traffic, 0.5 s steps): its vehicle counts are the flows', every ramp vehicle merges,
+and the acceleration lane is where net.xml's lane shapes put it. An fcd.xml with lanes of
+neither scenario exits 2 naming it. Everything happens in a fresh directory under WORK_DIR
+(default TMPDIR), removed at the end.
 """
 
 import csv
@@ -30,7 +35,7 @@ import subprocess
 import xml.etree.ElementTree as ET
 
 from fresh_dir import run_checks
-from test_plot_episode import check_png, run
+from test_plot_episode import BRAKES, brake_steps, check_measures, check_png, run, write_fcd
 
 SPEED, DT, END = 10.0, 1.0, 60
 X_SHIFT = 12.5  # SUMO's x of the main road's start
@@ -144,6 +149,22 @@ EXPECTED = {
     "vehicle_ends": {"main_av.0": "road_end", "main_hv.0": "road_end", "main_hv.1": "on_road_at_end",
                      "ramp_av.0": "road_end", "ramp_av.1": "vanished", "ramp_hv.0": "road_end"},
 }
+# Samples on the road at 10 m a step: main_hv.0 51, main_av.0 51, ramp_hv.0 43, ramp_av.0 48 (5 of
+# them stopped, the first after a drop from 10 m/s in 1 s: an emergency brake), ramp_av.1 19
+# (to 260 m), main_hv.1 41; the AVs drove 51 + 43 + 19 samples' 10 m with 2 lane changes.
+EXPECTED_MEASURES = {"mean_speed": 2480.0 / 253, "av_km": 1.13, "lane_changes_per_km": 2 / 1.13,
+                     "emergency_brakes": 1}
+
+# The measures' episode, 1 s steps to 10 s: the vehicles of VEHICLES' form at their own speed
+# (m/s). 30 samples: 710 m/s; the AVs' 20 samples at 30 m/s, 0.6 km with 3 lane changes (the
+# merge at 260 m one of them), the HV's change not counted.
+MEASURE_VEHICLES = {
+    "main_av.0": ("av", 1, 0.0, [(0, 1), (50, 2), (150, 1)], None, None),
+    "ramp_av.0": ("av", 1, RAMP_START, [(0, 0), (250, 1)], None, None),  # through :merge_2_0
+    "main_hv.0": ("hv", 1, 0.0, [(0, 2), (40, 1)], None, None),
+}
+MEASURE_SPEEDS = {"main_av.0": 30.0, "ramp_av.0": 30.0, "main_hv.0": 15.0}
+MEASURES = {"mean_speed": 25.0, "av_km": 0.6, "lane_changes_per_km": 5.0, "emergency_brakes": 0}
 
 
 def check_synthetic(script, tmp):
@@ -160,6 +181,7 @@ def check_synthetic(script, tmp):
     [ep] = json.loads(r.stdout)["episodes"]
     for key, want in EXPECTED.items():
         assert ep[key] == want, (key, ep[key], want)
+    check_measures(ep["measures"], EXPECTED_MEASURES)
     assert ep["png"] == {k: os.path.join(folder, f"plot-{k}.png") for k in ("spacetime", "lanetime", "actions")}, ep
     for p in ep["png"].values():
         check_png(p)
@@ -195,6 +217,34 @@ def check_reversals(script, tmp):
     [ep] = json.loads(r.stdout)["episodes"]
     assert ep["scenario"] == "merge" and ep["lane_changes"] == REVERSAL_COUNTS, ep["lane_changes"]
     assert ep["merges"] == {"total": 2, "of_ramp_vehicles": 2, "hv": 0, "av": 2}, ep["merges"]
+
+
+def check_measures_episodes(script, tmp):
+    folder = os.path.join(tmp, "merge-measures")
+    steps = []
+    for t in range(11):
+        on_road = []
+        for vid, (vtype, depart, s0, *_rest) in MEASURE_VEHICLES.items():
+            if t >= depart:
+                s = s0 + MEASURE_SPEEDS[vid] * (t - depart)
+                lane, pos, x = where(vid, s, MEASURE_VEHICLES)
+                on_road.append((vid, vtype, lane, pos, MEASURE_SPEEDS[vid], x - pos - X_SHIFT))
+        steps.append((float(t), on_road))
+    write_fcd(folder, steps)
+    r = run(script, folder, "--summary")
+    assert r.returncode == 0, r
+    [ep] = json.loads(r.stdout)["episodes"]
+    assert ep["scenario"] == "merge" and ep["lane_changes"]["av"] == 3 and ep["lane_changes"]["hv"] == 1, ep
+    check_measures(ep["measures"], MEASURES)
+    # The ramp test's braking profiles on the main road's first edge.
+    folder = os.path.join(tmp, "merge-brakes")
+    ids = {"exact": "main_av.0", "rounded": "main_av.1", "twice": "main_av.2", "hv": "main_hv.0"}
+    write_fcd(folder, brake_steps(ids, lambda k: f"in_{k % 2}"))
+    for threshold, brakes in BRAKES.items():
+        r = run(script, folder, "--summary", "--brake-threshold", str(threshold))
+        assert r.returncode == 0, r
+        [ep] = json.loads(r.stdout)["episodes"]
+        assert ep["scenario"] == "merge" and ep["measures"]["emergency_brakes"] == brakes, (threshold, ep)
 
 
 def check_neither_scenario(script, tmp):
@@ -277,6 +327,6 @@ def check_real_sumo(script, tmp):
 
 
 if __name__ == "__main__":
-    run_checks("plot-merge-episode-", [check_synthetic, check_reversals, check_neither_scenario,
-                                       check_real_sumo],
+    run_checks("plot-merge-episode-", [check_synthetic, check_reversals, check_measures_episodes,
+                                       check_neither_scenario, check_real_sumo],
                "plot-merge-episode test: ok")
