@@ -412,6 +412,16 @@ def brake_steps(ids, lane):
             for step in range(BRAKE_STEPS + 1)]
 
 
+def check_brake_counts(script, folder, ids, lane_of, scenario):
+    """The braking profiles of brake_steps in an episode of `scenario`: BRAKES per threshold."""
+    write_fcd(folder, brake_steps(ids, lane_of))
+    for threshold, brakes in BRAKES.items():
+        r = run(script, folder, "--summary", "--brake-threshold", str(threshold))
+        assert r.returncode == 0, r
+        [ep] = json.loads(r.stdout)["episodes"]
+        assert ep["scenario"] == scenario and ep["measures"]["emergency_brakes"] == brakes, (threshold, ep)
+
+
 def check_measures_episodes(script, tmp):
     folder = os.path.join(tmp, "measures")
     write_fcd(folder, [(float(t), measure_step(t)) for t in range(11)])
@@ -422,12 +432,7 @@ def check_measures_episodes(script, tmp):
     check_measures(ep["measures"], MEASURES)
     folder = os.path.join(tmp, "brakes")
     ids = {"exact": "av_0.0", "rounded": "av_0.1", "twice": "av_1.0", "hv": "hv.0"}
-    write_fcd(folder, brake_steps(ids, lambda k: f"highway_0_{k}"))
-    for threshold, brakes in BRAKES.items():
-        r = run(script, folder, "--summary", "--brake-threshold", str(threshold))
-        assert r.returncode == 0, r
-        [ep] = json.loads(r.stdout)["episodes"]
-        assert ep["measures"]["emergency_brakes"] == brakes, (threshold, ep["measures"])
+    check_brake_counts(script, folder, ids, lambda k: f"highway_0_{k}", "ramp")
     for bad in ("0", "-1", "nan", "inf"):
         expect_error(script, f"--brake-threshold {bad}: must be a positive number", folder, "--brake-threshold", bad)
 

@@ -35,7 +35,7 @@ import subprocess
 import xml.etree.ElementTree as ET
 
 from fresh_dir import run_checks
-from test_plot_episode import BRAKES, brake_steps, check_measures, check_png, run, write_fcd
+from test_plot_episode import check_brake_counts, check_measures, check_png, run, write_fcd
 
 SPEED, DT, END = 10.0, 1.0, 60
 X_SHIFT = 12.5  # SUMO's x of the main road's start
@@ -239,12 +239,7 @@ def check_measures_episodes(script, tmp):
     # The ramp test's braking profiles on the main road's first edge.
     folder = os.path.join(tmp, "merge-brakes")
     ids = {"exact": "main_av.0", "rounded": "main_av.1", "twice": "main_av.2", "hv": "main_hv.0"}
-    write_fcd(folder, brake_steps(ids, lambda k: f"in_{k % 2}"))
-    for threshold, brakes in BRAKES.items():
-        r = run(script, folder, "--summary", "--brake-threshold", str(threshold))
-        assert r.returncode == 0, r
-        [ep] = json.loads(r.stdout)["episodes"]
-        assert ep["scenario"] == "merge" and ep["measures"]["emergency_brakes"] == brakes, (threshold, ep)
+    check_brake_counts(script, folder, ids, lambda k: f"in_{k % 2}", "merge")
 
 
 def check_neither_scenario(script, tmp):
