@@ -13,6 +13,7 @@
 #include "run_lock.hpp"
 #include "run_options.hpp"
 #include "runs.hpp"
+#include "sumo_backends.hpp"
 
 #include <grl/io/binary.hpp>
 #include <grl/replay/replay_buffer.hpp>
@@ -68,6 +69,7 @@ json read_config_file(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  grl::train::provide_sumo_backends();
   CLI::App app{"grl-train: train and test a graph RL agent (or a baseline) on a SUMO scenario: the "
                "paper's ramp (the default) or the on-ramp merge"};
   std::string algo, preset, scenario, config_file, out_dir = "grl-train-out", resume;

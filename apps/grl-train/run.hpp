@@ -1,7 +1,9 @@
 #pragma once
-// The definitions of Runs<Scenario, Network> (runs.hpp) on libsumo: the configured policy's
-// training (new or resumed), --eval and, for networks, --export (export_npz.hpp). Included
-// only by the translation units apps/CMakeLists.txt generates, one per pair of the lists.
+// The definitions of Runs<Scenario, Network> (runs.hpp): the configured policy's training
+// (new or resumed), --eval (with --gui in sumo-gui) and, for networks, --export
+// (export_npz.hpp). Included only by the translation units apps/CMakeLists.txt generates, one
+// per pair of the lists. The environments run on sumo::Switched: libsumo, or libtraci for
+// sumo-gui, chosen when the simulation starts (sumo_backends.hpp provides the two).
 
 #include "agents.hpp"
 #include "config.hpp"
@@ -11,7 +13,7 @@
 #include "runs.hpp"
 #include "train_loop.hpp"
 
-#include <grl/sumo/libsumo_backend.hpp>
+#include <grl/sumo/switched_backend.hpp>
 
 #include <filesystem>
 #include <type_traits>
@@ -20,7 +22,7 @@ namespace grl::train {
 
 template <class Scenario, class Network>
 int Runs<Scenario, Network>::train(const TrainConfig& cfg, const RunOptions& opts) {
-  using Env = typename Scenario::template environment<sumo::Libsumo>;
+  using Env = typename Scenario::template environment<sumo::Switched>;
   Progress progress(Progress::detect(opts.quiet), cfg.episodes + cfg.test_episodes);
   return with_policy<Env, Network>(cfg.algo, cfg.replay, [&]<class Policy>(std::type_identity<Policy>) {
     TrainLoop<Env, Policy> loop(cfg, opts.out, opts.checkpoint_every, opts.stop_after, progress);
@@ -38,9 +40,9 @@ int Runs<Scenario, Network>::train(const TrainConfig& cfg, const RunOptions& opt
 template <class Scenario, class Network>
 int Runs<Scenario, Network>::eval(const TrainConfig& cfg, const RunOptions& opts,
                                   const std::filesystem::path& checkpoint) {
-  using Env = typename Scenario::template environment<sumo::Libsumo>;
+  using Env = typename Scenario::template environment<sumo::Switched>;
   return with_policy<Env, Network>(cfg.algo, cfg.replay, [&]<class Policy>(std::type_identity<Policy>) {
-    return evaluate_policy<Env, Policy>(cfg, opts, checkpoint, sumo_version(), {});
+    return evaluate_policy<Env, Policy>(cfg, opts, checkpoint, sumo_version(), sumo::SimulatorOptions{.gui = opts.gui});
   });
 }
 
@@ -49,7 +51,7 @@ void Runs<Scenario, Network>::export_network(const TrainConfig& cfg, const io::C
                                              const std::filesystem::path& checkpoint,
                                              const std::filesystem::path& config_path,
                                              const std::filesystem::path& npz, bool quiet) {
-  using Env = typename Scenario::template environment<sumo::Libsumo>;
+  using Env = typename Scenario::template environment<sumo::Switched>;
   if constexpr (std::is_same_v<Network, BaselineEntry>) {
     throw std::logic_error("export_network: a baseline has no network");  // export_npz refuses baselines first
   } else {

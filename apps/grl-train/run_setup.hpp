@@ -1,7 +1,6 @@
 #pragma once
 // What every grl-train run does around the loop, for any back end: the output directory of a
-// new or resumed run, and an evaluation's whole course. Free of SUMO's headers, so both the
-// libsumo units (run.hpp) and the TraCI ones (gui_run.hpp) include it.
+// new or resumed run, and an evaluation's whole course. Free of SUMO's headers.
 
 #include "config.hpp"
 #include "progress.hpp"

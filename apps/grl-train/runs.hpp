@@ -1,7 +1,7 @@
 #pragma once
 // What grl-train does with one scenario and one network of its lists (scenarios.hpp,
-// networks.hpp): train, --eval, --export on libsumo (Runs, defined in run.hpp) and --eval
-// --gui on TraCI (GuiRuns, gui_run.hpp). Only declared here: each pair's code is compiled
+// networks.hpp): train, --eval (in sumo-gui with --gui), --export (Runs, defined in run.hpp).
+// Only declared here: each pair's code is compiled
 // once, in a translation unit that apps/CMakeLists.txt generates from the two lists and that
 // does nothing but instantiate the pair; every other unit sees these declarations only. The
 // baselines are the entry BaselineEntry, compiled per scenario in the same way.
@@ -22,23 +22,18 @@
 
 namespace grl::train {
 
-/// On libsumo (in this process).
+/// On libsumo in this process, or on TraCI in sumo-gui for --eval --gui.
 template <class Scenario, class Network>
 struct Runs {
   /// A training run (new or resumed); returns the exit status.
   static int train(const TrainConfig& cfg, const RunOptions& opts);
-  /// --eval of `checkpoint` (empty: a baseline) into opts.out; returns the exit status.
+  /// --eval of `checkpoint` (empty: a baseline) into opts.out, in sumo-gui with opts.gui;
+  /// returns the exit status.
   static int eval(const TrainConfig& cfg, const RunOptions& opts, const std::filesystem::path& checkpoint);
   /// --export: the online network in `reader` as the .npz `npz` (export_npz.hpp; networks only).
   static void export_network(const TrainConfig& cfg, const io::CheckpointReader& reader,
                              const std::filesystem::path& checkpoint, const std::filesystem::path& config_path,
                              const std::filesystem::path& npz, bool quiet);
-};
-
-/// On TraCI, in sumo-gui: --eval --gui. Greedy episodes only, so its units compile no update.
-template <class Scenario, class Network>
-struct GuiRuns {
-  static int eval(const TrainConfig& cfg, const RunOptions& opts, const std::filesystem::path& checkpoint);
 };
 
 /// Calls `f(std::type_identity<Scenario>{}, std::type_identity<Network>{})` with the entries
@@ -82,7 +77,7 @@ inline void refuse_eval_into_its_run(const std::filesystem::path& out, const std
 /// baseline (no checkpoint) into a new output directory; the checkpoint's run is only read.
 inline int run_eval(const TrainConfig& cfg, const RunOptions& opts, const std::filesystem::path& checkpoint) {
   return with_entries(cfg, [&]<class S, class N>(std::type_identity<S>, std::type_identity<N>) {
-    return opts.gui ? GuiRuns<S, N>::eval(cfg, opts, checkpoint) : Runs<S, N>::eval(cfg, opts, checkpoint);
+    return Runs<S, N>::eval(cfg, opts, checkpoint);
   });
 }
 

@@ -66,5 +66,21 @@ EpisodeRecord record_episode(Env& env, std::uint64_t seed, std::uint32_t action_
 
 EpisodeRecord libsumo_episode(const grl::sumo::RampScenarioConfig& config, std::uint64_t seed, std::uint32_t action_seed);
 EpisodeRecord traci_episode(const grl::sumo::RampScenarioConfig& config, std::uint64_t seed, std::uint32_t action_seed);
+/// On grl::sumo::Switched, with whatever tables the caller provided (plain sumo, no GUI, unless
+/// `gui`): the episode, or the environment's exception.
+EpisodeRecord switched_episode(const grl::sumo::RampScenarioConfig& config, std::uint64_t seed,
+                               std::uint32_t action_seed, bool gui = false);
+
+}  // namespace grl_test
+
+namespace grl::sumo {
+struct SwitchedCalls;
+}
+
+namespace grl_test {
+
+/// The two APIs' call tables for grl::sumo::Switched, each from its own unit.
+const grl::sumo::SwitchedCalls& libsumo_calls();
+const grl::sumo::SwitchedCalls& traci_calls();
 
 }  // namespace grl_test

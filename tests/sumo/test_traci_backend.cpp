@@ -1,11 +1,15 @@
 // The TraCI back end (a sumo child process) against libsumo (in this process): the same
-// scripted episodes must give bit-identical observations, rewards, commands and metrics.
+// scripted episodes must give bit-identical observations, rewards, commands and metrics; and
+// the back end chosen at run time (Switched) must give them on either API's table.
 #include "backend_episode.hpp"
 #include "scratch_dir.hpp"
+
+#include <grl/sumo/switched_backend.hpp>
 
 #include <doctest/doctest.h>
 
 #include <cstddef>
+#include <stdexcept>
 #include <string>
 
 using grl::sumo::ControlMode;
@@ -75,4 +79,38 @@ TEST_CASE("TraCI and libsumo give the same rl episode (random actions, the refer
 
 TEST_CASE("TraCI and libsumo give the same rule-based episode (SUMO steers the AVs)") {
   compare("traci_rule", ControlMode::rule_based, 7);
+}
+
+TEST_CASE("Switched on the libsumo table gives libsumo's rl episode") {
+  const auto config = config_for("switched_libsumo", ControlMode::rl);
+  grl::sumo::Switched::provide(grl_test::libsumo_calls(), &grl_test::traci_calls());
+  const auto switched = grl_test::switched_episode(config, 6, 11);
+  CHECK(grl::sumo::Switched::name == "libsumo");
+  const auto in_process = grl_test::libsumo_episode(config, 6, 11);
+  CHECK(in_process.metrics.departed_av > 0);
+  require_identical(in_process, switched);
+}
+
+TEST_CASE("Switched on the TraCI table gives libsumo's rl_safe episode") {
+  const auto config = config_for("switched_traci", ControlMode::rl_safe);
+  // The TraCI table as the in-process choice: plain sumo as a child, no display needed.
+  grl::sumo::Switched::provide(grl_test::traci_calls());
+  const auto switched = grl_test::switched_episode(config, 5, 11);
+  CHECK(grl::sumo::Switched::name == "TraCI");
+  CHECK(switched.binary == "sumo");
+  const auto in_process = grl_test::libsumo_episode(config, 5, 11);
+  CHECK(in_process.metrics.own_ramp_exits + in_process.metrics.wrong_exits() > 0);
+  require_identical(in_process, switched);
+}
+
+TEST_CASE("Switched refuses an environment before any table is provided, and sumo-gui without a GUI table") {
+  const auto config = config_for("switched_refusals", ControlMode::rl);
+  grl::sumo::Switched::clear();
+  CHECK_THROWS_WITH_AS(grl_test::switched_episode(config, 1, 1), doctest::Contains("Switched::provide"), std::logic_error);
+  grl::sumo::Switched::provide(grl_test::libsumo_calls());
+  CHECK_THROWS_WITH_AS(grl_test::switched_episode(config, 1, 1, true), doctest::Contains("no GUI back end was provided"),
+                       std::invalid_argument);
+  // Neither refusal left a session behind: the next environment starts.
+  const auto episode = grl_test::switched_episode(config, 1, 1);
+  CHECK(episode.metrics.departed_av > 0);
 }

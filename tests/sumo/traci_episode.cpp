@@ -2,6 +2,7 @@
 #include "backend_episode.hpp"
 
 #include <grl/sumo/ramp/traci.hpp>
+#include <grl/sumo/switched_backend.hpp>
 
 namespace grl_test {
 
@@ -9,5 +10,7 @@ EpisodeRecord traci_episode(const grl::sumo::RampScenarioConfig& config, std::ui
   grl::sumo::TraciRampEnvironment<> env(config);
   return record_episode(env, seed, action_seed);
 }
+
+const grl::sumo::SwitchedCalls& traci_calls() { return grl::sumo::calls_of<grl::sumo::Traci>(); }
 
 }  // namespace grl_test

@@ -2,9 +2,9 @@
 """What each translation unit of grl-train and grl-probe instantiates, read with `nm -C`.
 
 Usage: check_unit_symbols.py OBJECT...  (the objects of grl-train's generated units, named
-<scenario>_<network>[_gui].cpp.o for every scenario, and grl-probe's probe.cpp.o)
+<scenario>_<network>.cpp.o for every scenario, and grl-probe's probe.cpp.o)
 
-- A unit that only evaluates (a _gui unit, grl-probe) holds agents (their destructor) but no
+- The unit that only evaluates (grl-probe) holds agents (their destructor) but no
   Agent<...>::update() and no backward pass: greedy episodes compile no learning.
 - A network's training unit holds update() (the control that the pattern finds it), and
   exactly the eight agents of its own architecture (four algorithms x two replay policies).
@@ -38,11 +38,11 @@ def main(objects):
         agents = {m.group(1) for s in syms for m in [AGENT.search(s)] if m}
         has_update = any(UPDATE.search(s) for s in syms)
         has_backward = any(BACKWARD.search(s) for s in syms)
-        evaluates_only = unit.endswith("_gui") or unit == "probe"
+        evaluates_only = unit == "probe"
         # <scenario>_<network>: scenario names hold no '_' (apps/grl-train/scenarios.hpp).
         network = unit.partition("_")[2] if unit != "probe" else None
         if evaluates_only:
-            if not agents and network not in ("baselines", "baselines_gui"):
+            if not agents:
                 failures.append(f"{unit}: no agent at all (the check would pass vacuously)")
             if has_update or has_backward:
                 failures.append(f"{unit}: evaluates only, yet holds "

@@ -33,6 +33,14 @@ class SumoSession {
                              " simulation is already live in this process (one simulation per process); destroy the other "
                              "grl::sumo environment first, or run the second one in another process");
     }
+    if constexpr (requires { Backend::select(options_.gui); }) {
+      try {
+        Backend::select(options_.gui);  // a back end chosen at run time (switched_backend.hpp)
+      } catch (...) {
+        live() = false;
+        throw;
+      }
+    }
     if (Backend::Simulation::isLoaded()) {
       live() = false;
       throw std::logic_error("grl::sumo: " + std::string(Backend::name) +
