@@ -159,6 +159,7 @@ class Episode(EpisodeClock):
         cls = vehicle_class(vid, v["type"])
         t, y, lanes, changes = [], [], [], []
         ramp, lane, last_highway = None, None, None
+        first_lanes = {}  # highway edge k -> the lane of the first sample on it
         for time, lane_id, pos, x, speed in v["samples"]:
             kind, edge, index = classify_lane(lane_id)
             if kind == "ramp":
@@ -169,6 +170,7 @@ class Episode(EpisodeClock):
             if p is None:
                 continue
             if kind == "highway":
+                first_lanes.setdefault(edge, index)
                 if lane is not None and index != lane:
                     changes.append({"time": time, "position": p, "from": lane, "to": index})
                 lane = index
@@ -176,7 +178,7 @@ class Episode(EpisodeClock):
             t.append(time)
             y.append(p)
             lanes.append(lane)  # None in a junction before any highway lane
-        return {"class": cls, "t": t, "y": y, "lanes": lanes, "changes": changes, "ramp": ramp,
+        return {"class": cls, "t": t, "y": y, "lanes": lanes, "changes": changes, "ramp": ramp, "first_lanes": first_lanes,
                 "last_highway": last_highway, "last_time": v["samples"][-1][0],
                 "samples": v["samples"], "sample_times": [s[0] for s in v["samples"]]}
 
@@ -222,6 +224,20 @@ class Episode(EpisodeClock):
                 out[r] = (min(starts), min(starts))
         return out
 
+    def lane_before_own_ramp(self):
+        """{lane: {"avs", "own_ramp", "not_own_ramp"}}: the AVs by the lane of their first sample
+        on highway_<r>, the edge their own off_ramp_<r> leaves (for ramp 0 the departure edge),
+        and how many of them took that ramp; "none" for those never on it (an earlier ramp)."""
+        out = {}
+        for v in self.vehicles.values():
+            if not isinstance(v["class"], tuple):
+                continue
+            lane = v["first_lanes"].get(v["class"][1])
+            row = out.setdefault("none" if lane is None else str(lane), {"avs": 0, "own_ramp": 0, "not_own_ramp": 0})
+            row["avs"] += 1
+            row["own_ramp" if v["end"] == "own_ramp" else "not_own_ramp"] += 1
+        return dict(sorted(out.items()))
+
     def summary(self, brake_threshold=EMERGENCY_BRAKE_DECEL):
         classes = [v["class"] for v in self.vehicles.values()]
         avs = [c for c in classes if isinstance(c, tuple)]
@@ -243,6 +259,7 @@ class Episode(EpisodeClock):
                              "av_reversals": sum(reversals(v["changes"]) for v in self.vehicles.values()
                                                  if isinstance(v["class"], tuple))},
             "exits": exits,
+            "av_lane_before_own_ramp": self.lane_before_own_ramp(),
             "collisions": len(self.collisions) if self.collisions_file else None,
             "vehicle_ends": {vid: v["end"] for vid, v in sorted(self.vehicles.items())},
             "ramp_junctions": {f"off_ramp_{r}": [round(a, 3), round(b, 3)] for r, (a, b) in self.ramp_junctions().items()},

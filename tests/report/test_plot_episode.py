@@ -9,7 +9,8 @@ one lane change, an own-ramp exit on each ramp, a wrong-ramp exit, an AV and an 
 the road end, an HV vanishing mid-highway and one still on the road at the end; and an
 actions.csv of eight requests, one dropped, one made while its vehicle is on a ramp and one
 after it has left (both unmatched), lanes given as indices, lane ids and a junction lane, with
-its clock on the FCD's or one step ahead (as grl-train writes it). The --summary counts are compared with the ones known
+its clock on the FCD's or one step ahead (as grl-train writes it). The --summary counts (the
+AVs by their lane on the edge before their own ramp too) are compared with the ones known
 from the construction, both PNGs are checked (non-empty, PNG signature), and so are the run
 folder layout (episode-<k>/, --episode, --out), SUMO's collision output (a collision reported on
 two steps is one), the errors (exit 2, naming the file and line) and an --out that cannot be
@@ -147,6 +148,15 @@ EXPECTED_ENDS = {"av_0.0": "own_ramp", "av_0.1": "road_end", "av_1.0": "wrong_ra
                  "hv.0": "road_end", "hv.1": "vanished", "hv.2": "on_road_at_end"}
 
 
+# av_0.0 starts in lane 1 of highway_0 (its ramp's edge) and takes ramp 0; av_0.1 starts in lane 2
+# there and drives off the end; av_1.1 reaches highway_1 in lane 0 and takes ramp 1; av_1.0
+# leaves by ramp 0, never on highway_1.
+EXPECTED_LANE_BEFORE_OWN_RAMP = {"0": {"avs": 1, "own_ramp": 1, "not_own_ramp": 0},
+                                 "1": {"avs": 1, "own_ramp": 1, "not_own_ramp": 0},
+                                 "2": {"avs": 1, "own_ramp": 0, "not_own_ramp": 1},
+                                 "none": {"avs": 1, "own_ramp": 0, "not_own_ramp": 1}}
+
+
 def check_summary(ep, name, folder):
     assert ep["episode"] == name and ep["dir"] == folder, ep
     assert ep["timesteps"] == END + 1 and ep["time"] == [0.0, END * DT] and ep["lanes"] == 3, ep
@@ -154,6 +164,7 @@ def check_summary(ep, name, folder):
     assert ep["lane_changes"] == {"total": 1, "av": 1, "hv": 0, "left": 0, "right": 1,
                                   "av_reversals": 0}, ep
     assert ep["exits"] == EXPECTED_EXITS, ep["exits"]
+    assert ep["av_lane_before_own_ramp"] == EXPECTED_LANE_BEFORE_OWN_RAMP, ep["av_lane_before_own_ramp"]
     assert ep["vehicle_ends"] == EXPECTED_ENDS, ep["vehicle_ends"]
     # The junctions from the FCD alone: the furthest sample on highway_r (10 m steps: 180, 380)
     # to the start of highway_(r+1), with SUMO's x shift removed.
