@@ -179,6 +179,37 @@ TEST_CASE("merge reward: five terms weighted, the zone's speed level, and the pe
   CHECK(a.abs().sum() == 0.0);
 }
 
+TEST_CASE("merge reward: agent_share=nearby gives each vehicle's part to the AVs within sensing range") {
+  MergeScenarioConfig c;  // main limit 30 m/s, step 0.1 s, the zone the whole road, sensing range 50 m
+  CHECK(c.agent_share == MergeAgentShare::even);
+  c.agent_share = MergeAgentShare::nearby;
+  c.weights = MergeRewardWeights{2.0, 3.0, 5.0, 7.0, 0.5};
+  Table t;
+  put(t, 0, {true, false, 100.0, 1, 15.0});   // AV losing 0.05 s: shared with AV 1, 30 m away
+  put(t, 1, {true, false, 130.0, 1, 30.0});   // AV, hard brake (its own)
+  put(t, 2, {false, true, 160.0, 1, 0.0});    // HV stopped (0.1 s) and merged: AV 1's alone (AV 0 is 60 m away)
+  put(t, 3, {false, false, 400.0, 2, 30.0});  // HV, hard brake, no AV within 50 m: everyone's
+  put(t, 4, {true, false, 450.0, 2, 24.0});   // AV losing 0.02 s, its own; 50 m from HV 3 is not within
+  put(t, 5, {true, false, 0.0, 1, 0.0});
+  t.status[5] = SlotStatus::left;  // an AV that left: its hard brake is everyone's
+  t.hard_brake[1] = t.hard_brake[3] = t.hard_brake[5] = true;
+  t.merged[2] = true;
+  t.lane_changed[4] = true;
+  Eigen::Array<double, Sizes::num_nodes, 1> a;
+  a.setConstant(9.0);
+  compute_merge_agent_rewards(t, geometry(), c, a);
+  const double everyone = (-7.0 - 7.0) / 3.0;  // HV 3's and the left AV's brakes over the 3 AVs
+  CHECK(a(0) == doctest::Approx(-2.0 * 0.05 / 2 + everyone));
+  CHECK(a(1) == doctest::Approx(-2.0 * 0.05 / 2 + (3.0 - 2.0 * 0.1) - 7.0 + everyone));
+  CHECK(a(4) == doctest::Approx(-2.0 * 0.02 - 0.5 + everyone));
+  for (int i : {2, 3, 5, 6, 63}) CHECK(a(i) == 0.0);
+  CHECK(a.sum() == doctest::Approx(compute_merge_reward(t, geometry(), c, 0).total));
+  Table none;
+  put(none, 0, {false, false, 100.0, 1, 10.0});  // no AV: nobody's share
+  compute_merge_agent_rewards(none, geometry(), c, a);
+  CHECK(a.abs().sum() == 0.0);
+}
+
 TEST_CASE("merge reward: the default speed term is the zone's time loss, in vehicle-seconds") {
   MergeScenarioConfig c;  // main limit 30 m/s, step 0.1 s
   CHECK(c.speed_term == MergeSpeedTerm::loss);
@@ -262,6 +293,11 @@ TEST_CASE("merge validation: each refusal names its key") {
   c = {};
   c.mode = ControlMode::rule_based_reference;
   CHECK(refused_key(c) == "mode");
+  c = {};
+  c.agent_share = MergeAgentShare::nearby;
+  CHECK(refused_key(c) == "");
+  c.speed_term = MergeSpeedTerm::level;
+  CHECK(refused_key(c) == "agent_share");
   c = {};
   c.density = static_cast<MergeDensity>(3);
   CHECK(refused_key(c) == "density");

@@ -57,6 +57,17 @@ inline constexpr std::array<std::string_view, 2> merge_speed_hold_names{"step", 
 enum class MergeSpeedTerm : std::uint8_t { loss, level };
 inline constexpr std::array<std::string_view, 2> merge_speed_term_names{"loss", "level"};
 
+/// How reward_assignment=per_agent splits what no single AV did (the speed term, the HVs' and
+/// departed vehicles' merges, collisions and brakes) over the AVs. `even`: 1/n each, n the AVs
+/// on the road, so an AV's own action moves its share by little beside the noise of the other
+/// AVs' actions. `nearby`: each vehicle's part (its time loss, its merge, collision and brake)
+/// goes in equal parts to the AVs within sensing_range of it (|X_i − X_j| < sensing_range, the
+/// AV itself included), evenly to all when none is or the vehicle has left: an AV is charged
+/// for the traffic around it, which its actions and its graph neighbours' decide. Both add up
+/// to the team reward; `nearby` needs speed_term=loss (the level is no sum over vehicles).
+enum class MergeAgentShare : std::uint8_t { even, nearby };
+inline constexpr std::array<std::string_view, 2> merge_agent_share_names{"even", "nearby"};
+
 struct MergeRewardWeights {
   double speed = 1.0;            ///< the speed term (speed_term): per vehicle-second lost, or per step of free flow
   double merge = 1.0;            ///< per ramp vehicle reaching a main lane
@@ -94,6 +105,7 @@ struct MergeScenarioConfig {
   // Reward.
   MergeRewardWeights weights{};
   MergeSpeedTerm speed_term = MergeSpeedTerm::loss;
+  MergeAgentShare agent_share = MergeAgentShare::even;  ///< the per-AV split (reward_assignment=per_agent)
   /// The reward's zone starts this far before the acceleration lane (m) and ends zone_after
   /// beyond its end: at the default geometry the whole road (in_length, out_length), ramp
   /// included. A narrower zone leaves a queue upstream of it free of charge, and learned
@@ -186,6 +198,7 @@ void for_each_field(C& c, Visitor&& v) {
   v.integer("av_lane_change_mode", c.av_lane_change_mode, IntRange{0, 4095});  // SUMO's 12-bit lane-change mode
   v.nested("weights", c.weights);
   v.choice("speed_term", c.speed_term, merge_speed_term_names);
+  v.choice("agent_share", c.agent_share, merge_agent_share_names);
   v.real("zone_before", c.zone_before, Range{0.0, 10'000.0});  // m
   v.real("zone_after", c.zone_after, Range{0.0, 10'000.0});
   v.real("emergency_brake_decel", c.emergency_brake_decel, Range{0.1, 100.0});  // m/s²

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <cstddef>
 
 namespace grl::sumo {
@@ -57,14 +58,76 @@ MergeRewardTerms compute_merge_reward(const MergeSlotTable<Sizes>& slots, const 
   return t;
 }
 
+namespace detail {
+
+/// AV i's own part of the step's reward: its merge, collision, hard brake and lane change.
+template <class Sizes>
+double own_share(const MergeSlotTable<Sizes>& slots, std::size_t i, const MergeRewardWeights& w) {
+  auto one = [](bool b) { return b ? 1.0 : 0.0; };
+  return w.merge * one(slots.merged[i]) - w.collision * one(slots.collided[i]) -
+         w.emergency_brake * one(slots.hard_brake[i]) - w.lane_change * one(slots.lane_changed[i]);
+}
+
+/// agent_share=nearby: adds to `out` each vehicle's part of the shared reward (its time loss
+/// in the zone; for a vehicle that is no AV on the road also its merge, collision and brake),
+/// split equally over the AVs within sensing_range of it; returns the parts no AV was near
+/// (and those of departed vehicles), which the caller splits evenly.
+template <class Sizes, class Scalar>
+double add_nearby_shares(const MergeSlotTable<Sizes>& slots, const MergeGeometry& geometry,
+                         const MergeScenarioConfig& config, Eigen::Array<Scalar, Sizes::num_nodes, 1>& out) {
+  const MergeRewardWeights& w = config.weights;
+  auto one = [](bool b) { return b ? 1.0 : 0.0; };
+  double unclaimed = 0.0;
+  for (int j = 0; j < Sizes::num_nodes; ++j) {
+    const auto sj = static_cast<std::size_t>(j);
+    const bool present = slots.present(j);
+    double part = 0.0;
+    if (present && in_merge_zone(slots.x[sj], geometry, config))
+      part += w.speed * (slots.speed[sj] / config.main_speed_limit - 1.0) * config.step_length;
+    if (!slots.present_av(j))
+      part += w.merge * one(slots.merged[sj]) - w.collision * one(slots.collided[sj]) -
+              w.emergency_brake * one(slots.hard_brake[sj]);
+    if (part == 0.0) continue;
+    int near = 0;
+    if (present)
+      for (int i = 0; i < Sizes::num_nodes; ++i)
+        near += (slots.present_av(i) &&
+                 std::abs(slots.x[static_cast<std::size_t>(i)] - slots.x[sj]) < config.sensing_range)
+                    ? 1
+                    : 0;
+    if (near == 0) {
+      unclaimed += part;
+      continue;
+    }
+    const double each = part / near;
+    for (int i = 0; i < Sizes::num_nodes; ++i)
+      if (slots.present_av(i) && std::abs(slots.x[static_cast<std::size_t>(i)] - slots.x[sj]) < config.sensing_range)
+        out(i) += static_cast<Scalar>(each);
+  }
+  return unclaimed;
+}
+
+}  // namespace detail
+
 /// The step's team reward split over the AVs present after it, so that the shares add up to
 /// MergeRewardTerms::total (up to rounding): AV i gets its own merge, collision, brake and
-/// lane change, plus 1/n of the speed term and of the other vehicles' merges, collisions and
-/// brakes (n the AVs present; the others are HVs and vehicles that left). Every other slot gets 0.
+/// lane change, plus its share (agent_share) of the speed term and of the other vehicles'
+/// merges, collisions and brakes (the others are HVs and vehicles that left): 1/n each (n the
+/// AVs present), or by who was near each vehicle. Every other slot gets 0.
 template <class Sizes, class Scalar>
 void compute_merge_agent_rewards(const MergeSlotTable<Sizes>& slots, const MergeGeometry& geometry,
                                  const MergeScenarioConfig& config, Eigen::Array<Scalar, Sizes::num_nodes, 1>& out) {
   out.setZero();
+  if (config.agent_share == MergeAgentShare::nearby) {
+    int avs = 0;
+    for (int i = 0; i < Sizes::num_nodes; ++i) avs += slots.present_av(i) ? 1 : 0;
+    if (avs == 0) return;
+    const double unclaimed = detail::add_nearby_shares(slots, geometry, config, out) / avs;
+    for (int i = 0; i < Sizes::num_nodes; ++i)
+      if (slots.present_av(i))
+        out(i) += static_cast<Scalar>(unclaimed + detail::own_share(slots, static_cast<std::size_t>(i), config.weights));
+    return;
+  }
   const MergeRewardTerms team = compute_merge_reward(slots, geometry, config, 0);
   int avs = 0;
   double shared_merges = 0.0, shared_collisions = 0.0, shared_brakes = 0.0;
@@ -83,14 +146,8 @@ void compute_merge_agent_rewards(const MergeSlotTable<Sizes>& slots, const Merge
   const double n = avs;
   const double shared = (w.speed * team.speed + w.merge * shared_merges - w.collision * shared_collisions -
                          w.emergency_brake * shared_brakes) / n;
-  auto one = [](bool b) { return b ? 1.0 : 0.0; };
-  for (int i = 0; i < Sizes::num_nodes; ++i) {
-    if (!slots.present_av(i)) continue;
-    const auto si = static_cast<std::size_t>(i);
-    const double own = w.merge * one(slots.merged[si]) - w.collision * one(slots.collided[si]) -
-                       w.emergency_brake * one(slots.hard_brake[si]) - w.lane_change * one(slots.lane_changed[si]);
-    out(i) = static_cast<Scalar>(shared + own);
-  }
+  for (int i = 0; i < Sizes::num_nodes; ++i)
+    if (slots.present_av(i)) out(i) = static_cast<Scalar>(shared + detail::own_share(slots, static_cast<std::size_t>(i), w));
 }
 
 /// The merge's reward terms by name, as the logs write them (reward = Σ weight × term).

@@ -19,6 +19,10 @@ inline void validate(const MergeScenarioConfig& c) {
                "rl, rl_safe or rule_based (rule_based_reference is the ramp's reference-code baseline; the merge "
                "has no reference code)");
   }
+  if (c.agent_share == MergeAgentShare::nearby && c.speed_term != MergeSpeedTerm::loss)
+    check.fail("agent_share", "nearby",
+               "even with speed_term=level (the zone's mean speed is no sum over vehicles to split by where they "
+               "are), or speed_term=loss");
   validate_run_keys(check, c.work_dir, c.sumo_options);
 }
 
