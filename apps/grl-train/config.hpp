@@ -140,6 +140,26 @@ inline std::uint64_t physical_memory_bytes() {
   return static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page);
 }
 
+/// The ramp's tuned learning set-up (docs/experiments.md §4): each AV learns from its own
+/// share of the reward (plus the scenario's training-only terms, the exit bonus), with a 10 s
+/// horizon (γ = 0.99), a hard target copy every 1000 steps, per-AV ε and Adam at 1e-3.
+inline void tune_learning(TrainConfig& c, std::type_identity<sumo::RampScenarioConfig>) {
+  c.reward_assignment = RewardAssignment::per_agent;
+  c.agent.gamma = 0.99;
+  c.agent.target_update_tau = 1.0;
+  c.agent.exploration = ExplorationMode::per_agent;
+  c.agent.learning_rate = 1e-3;
+}
+
+/// The merge's tuned learning set-up: the paper's (the team reward; per-AV rewards did no
+/// better on the development seeds, docs/experiments.md §10.5–10.6), with learning from the
+/// 2000th step: its 0.5 s steps make an episode ≈ 200 steps, and the paper's 20 000 would
+/// spend half the 150 episodes on random actions.
+inline void tune_learning(TrainConfig& c, std::type_identity<sumo::MergeScenarioConfig>) {
+  c.agent.replay_start_size = 2'000;
+  c.agent.random_steps = 2'000;
+}
+
 /// The preset's values for `algo` on the scenario at `scenario` (docs/semantics.md).
 inline TrainConfig preset_config(std::string_view preset, Algo algo, std::size_t scenario = 0) {
   TrainConfig c;
@@ -165,20 +185,11 @@ inline TrainConfig preset_config(std::string_view preset, Algo algo, std::size_t
     if (!c.test_seeds.empty()) c.test_episodes = static_cast<std::int64_t>(c.test_seeds.size());
     if (preset == "tuned") c.test_mode = S::options::tuned_test_mode;
   });
-  const bool per_agent = visit_entry<Scenarios>(
-      scenario, []<class S>(std::type_identity<S>) { return S::options::tuned_learns_per_agent; });
-  if (preset == "reference_code") {
-    c.agent = reference_code_parameters(algo == Algo::dqn);
-  } else if (preset == "tuned" && per_agent) {
-    // The learning set-up of docs/experiments.md: each AV learns from its own share of the
-    // reward (plus the scenario's training-only terms, the ramp's exit bonus), with a 10 s
-    // horizon (γ = 0.99), a hard target copy every 1000 steps, per-AV ε and Adam at 1e-3.
-    c.reward_assignment = RewardAssignment::per_agent;
-    c.agent.gamma = 0.99;
-    c.agent.target_update_tau = 1.0;
-    c.agent.exploration = ExplorationMode::per_agent;
-    c.agent.learning_rate = 1e-3;
-  }
+  if (preset == "reference_code") c.agent = reference_code_parameters(algo == Algo::dqn);
+  if (preset == "tuned")
+    visit_entry<Scenarios>(scenario, [&]<class S>(std::type_identity<S>) {
+      tune_learning(c, std::type_identity<typename S::config_type>{});
+    });
   return c;
 }
 

@@ -33,8 +33,8 @@ namespace grl::train {
 ///  baselines   the baseline --algo values it runs
 ///  preset(p)   its configuration under preset p (one of presets)
 ///  test_seeds(p)  preset p's fixed test seeds (empty: derived from the run's seed)
-///  tuned_learns_per_agent  whether the tuned preset takes the per-AV learning set-up
 ///  tuned_test_mode  the tuned preset's test protocol
+/// (the tuned preset's learning set-up is config.hpp's tune_learning, per configuration type)
 template <class Config>
 struct ScenarioOptions;
 
@@ -68,9 +68,6 @@ struct ScenarioOptions<sumo::RampScenarioConfig> {
   static std::vector<std::uint64_t> test_seeds(std::string_view p) {
     return p == "tuned" ? tuned_test_seeds() : std::vector<std::uint64_t>{};
   }
-  /// tuned learns per AV (its own reward share, γ 0.99, hard target copies, per-AV ε, lr 1e-3:
-  /// docs/experiments.md §4).
-  static constexpr bool tuned_learns_per_agent = true;
   /// tuned is judged under SUMO's safe-gap execution: rl_safe drops the requests SUMO would
   /// carry out safely and caps every lateral policy's exits (docs/experiments.md §3).
   static constexpr sumo::ControlMode tuned_test_mode = sumo::ControlMode::rl;
@@ -81,19 +78,20 @@ struct ScenarioOptions<sumo::MergeScenarioConfig> {
   static constexpr std::array<std::string_view, 2> presets{"paper", "tuned"};
   static constexpr std::array<Algo, 3> baselines{Algo::rule, Algo::passive, Algo::random};
   /// tuned: the AVs' lane-change mode 513, so a ramp AV merges by itself where the agent does
-  /// not ask (docs/experiments.md §10); paper: the defaults.
+  /// not ask, and an agent step of 0.5 s, so γ = 0.9 looks 5 s ahead and "slower" asks for
+  /// 4 m/s², no hard brake (docs/experiments.md §10.6); paper: the defaults.
   static sumo::MergeScenarioConfig preset(std::string_view p) {
     sumo::MergeScenarioConfig c;
-    if (p == "tuned") c.av_lane_change_mode = 513;
+    if (p == "tuned") {
+      c.av_lane_change_mode = 513;
+      c.step_length = 0.5;
+    }
     return c;
   }
   /// paper: seeds derived from the run's.
   static std::vector<std::uint64_t> test_seeds(std::string_view p) {
     return p == "tuned" ? tuned_test_seeds() : std::vector<std::uint64_t>{};
   }
-  /// tuned keeps the paper's learning set-up (the team reward): per-AV learning jammed the
-  /// road on the development seeds (docs/experiments.md §10).
-  static constexpr bool tuned_learns_per_agent = false;
   /// The study's protocol so far (docs/experiments.md §10).
   static constexpr sumo::ControlMode tuned_test_mode = sumo::ControlMode::rl_safe;
 };

@@ -310,10 +310,16 @@ TEST_CASE("test_seeds: empty for the paper presets, the merge's tuned preset's 2
   CHECK(t.test_seeds.back() == 10'020);
   CHECK(t.test_episodes == 20);
   CHECK(t.test_mode == grl::sumo::ControlMode::rl_safe);
-  // The merge's tuned: the paper's learning set-up (team reward), AVs on lane-change mode 513.
+  // The merge's tuned: the paper's learning set-up (team reward) learning from step 2000, AVs
+  // on lane-change mode 513, 0.5 s steps.
+  const TrainConfig paper = make_config(nullptr, {}, "w", limits);
   CHECK(t.reward_assignment == RewardAssignment::team);
-  CHECK(t.agent.gamma == make_config(nullptr, {}, "w", limits).agent.gamma);
+  CHECK(t.agent.gamma == paper.agent.gamma);
+  CHECK(t.agent.learning_rate == paper.agent.learning_rate);
+  CHECK(t.agent.replay_start_size == 2000);
+  CHECK(t.agent.random_steps == 2000);
   CHECK(scenario_config<grl::sumo::MergeScenarioConfig>(t).av_lane_change_mode == 513);
+  CHECK(scenario_config<grl::sumo::MergeScenarioConfig>(t).step_length == 0.5);
   ConfigOverrides merge_paper;
   merge_paper.scenario = "merge";
   CHECK(make_config(nullptr, merge_paper, "w", limits).test_seeds.empty());
