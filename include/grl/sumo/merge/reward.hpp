@@ -60,12 +60,18 @@ MergeRewardTerms compute_merge_reward(const MergeSlotTable<Sizes>& slots, const 
 
 namespace detail {
 
+/// Slot i's merge, collision and hard brake this step, weighted.
+template <class Sizes>
+double event_part(const MergeSlotTable<Sizes>& slots, std::size_t i, const MergeRewardWeights& w) {
+  auto one = [](bool b) { return b ? 1.0 : 0.0; };
+  return w.merge * one(slots.merged[i]) - w.collision * one(slots.collided[i]) -
+         w.emergency_brake * one(slots.hard_brake[i]);
+}
+
 /// AV i's own part of the step's reward: its merge, collision, hard brake and lane change.
 template <class Sizes>
 double own_share(const MergeSlotTable<Sizes>& slots, std::size_t i, const MergeRewardWeights& w) {
-  auto one = [](bool b) { return b ? 1.0 : 0.0; };
-  return w.merge * one(slots.merged[i]) - w.collision * one(slots.collided[i]) -
-         w.emergency_brake * one(slots.hard_brake[i]) - w.lane_change * one(slots.lane_changed[i]);
+  return event_part(slots, i, w) - w.lane_change * (slots.lane_changed[i] ? 1.0 : 0.0);
 }
 
 /// agent_share=nearby: adds to `out` each vehicle's part of the shared reward (its time loss
@@ -76,7 +82,6 @@ template <class Sizes, class Scalar>
 double add_nearby_shares(const MergeSlotTable<Sizes>& slots, const MergeGeometry& geometry,
                          const MergeScenarioConfig& config, Eigen::Array<Scalar, Sizes::num_nodes, 1>& out) {
   const MergeRewardWeights& w = config.weights;
-  auto one = [](bool b) { return b ? 1.0 : 0.0; };
   double unclaimed = 0.0;
   for (int j = 0; j < Sizes::num_nodes; ++j) {
     const auto sj = static_cast<std::size_t>(j);
@@ -84,25 +89,21 @@ double add_nearby_shares(const MergeSlotTable<Sizes>& slots, const MergeGeometry
     double part = 0.0;
     if (present && in_merge_zone(slots.x[sj], geometry, config))
       part += w.speed * (slots.speed[sj] / config.main_speed_limit - 1.0) * config.step_length;
-    if (!slots.present_av(j))
-      part += w.merge * one(slots.merged[sj]) - w.collision * one(slots.collided[sj]) -
-              w.emergency_brake * one(slots.hard_brake[sj]);
+    if (!slots.present_av(j)) part += event_part(slots, sj, w);
     if (part == 0.0) continue;
+    auto near_j = [&](int i) {
+      return slots.present_av(i) && std::abs(slots.x[static_cast<std::size_t>(i)] - slots.x[sj]) < config.sensing_range;
+    };
     int near = 0;
     if (present)
-      for (int i = 0; i < Sizes::num_nodes; ++i)
-        near += (slots.present_av(i) &&
-                 std::abs(slots.x[static_cast<std::size_t>(i)] - slots.x[sj]) < config.sensing_range)
-                    ? 1
-                    : 0;
+      for (int i = 0; i < Sizes::num_nodes; ++i) near += near_j(i) ? 1 : 0;
     if (near == 0) {
       unclaimed += part;
       continue;
     }
     const double each = part / near;
     for (int i = 0; i < Sizes::num_nodes; ++i)
-      if (slots.present_av(i) && std::abs(slots.x[static_cast<std::size_t>(i)] - slots.x[sj]) < config.sensing_range)
-        out(i) += static_cast<Scalar>(each);
+      if (near_j(i)) out(i) += static_cast<Scalar>(each);
   }
   return unclaimed;
 }
